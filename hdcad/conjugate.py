@@ -1,0 +1,163 @@
+"""The meshing equation and all its roots, in closed form through the instantaneous centre.
+
+The flexspline (FS) tooth, point ``X(s)`` in the tooth frame, appears in the circular-spline (CS)
+frame at ``X2 = R(Phi) X + p`` (``R(Phi)`` turns clockwise by ``Phi``; see
+:mod:`hdcad.kinematics`).  The meshing equation
+
+    f(s, phi) = dX2/ds  x  dX2/dphi = -Phi' (X - I) . t(s) = 0
+
+says that the contact normal passes through the instantaneous centre of the relative motion,
+``I = (q_y, -q_x) / Phi'`` with ``q = R(Phi)^T p'`` (Willis / Camus).  Written as
+``(Phi' X - Q) . t = 0`` with ``Q = (q_y, -q_x)`` it stays finite where ``Phi' = 0``.
+
+For each segment type the roots at a given ``phi`` follow directly:
+
+* circular arc (centre ``C``): ``X = C +- r u/|u|`` with ``u = Q - Phi' C`` (two candidates);
+* straight line: the foot of the perpendicular from ``I``;
+* involute of base radius ``r_b``: the normal is tangent to the base circle, two candidates.
+
+A candidate is a *root* where it falls inside its segment's span.  Every ``phi`` therefore gives
+all its contact points at once: no 2-D search, no missed roots, exact to rounding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .kinematics import CSPose, Kinematics
+from .profile import Arc, Involute, Line, ToothProfile
+
+TAU = 2.0 * np.pi
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One closed-form root family: segment ``segment`` (index), branch sign ``sign`` (+1/-1)."""
+
+    segment: int
+    sign: int
+    label: str
+
+
+@dataclass
+class Roots:
+    """Candidate roots evaluated on an array of ``phi``.
+
+    Arrays have shape ``(n_candidates, len(phi))`` (points: ``(..., 2)``).  ``margin`` is positive
+    inside the segment's span (a continuous function of ``phi``, used to refine domain ends).
+    """
+
+    phi: np.ndarray
+    candidates: list[Candidate]
+    s: np.ndarray
+    margin: np.ndarray
+    tooth_point: np.ndarray
+    cs_point: np.ndarray
+    pose: CSPose
+
+    @property
+    def in_span(self) -> np.ndarray:
+        return self.margin >= 0.0
+
+
+def rotate_cw(points, angle):
+    """Rotate points ``(..., 2)`` clockwise by ``angle`` (broadcast over leading axes)."""
+    c, s = np.cos(angle), np.sin(angle)
+    x, y = points[..., 0], points[..., 1]
+    return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+
+
+def to_cs(tooth_points, pose: CSPose):
+    """Tooth-frame points ``(..., n_phi, 2)`` to the CS frame at the poses' ``phi``."""
+    return rotate_cw(tooth_points, pose.Phi) + pose.p
+
+
+def relative_centre_terms(pose: CSPose):
+    """``(Q, Phi')``: ``Q = (q_y, -q_x)``, ``q = R(Phi)^T p'`` so that ``I = Q / Phi'``."""
+    c, s = np.cos(pose.Phi), np.sin(pose.Phi)
+    dpx, dpy = pose.dp[..., 0], pose.dp[..., 1]
+    qx = c * dpx - s * dpy
+    qy = s * dpx + c * dpy
+    return np.stack([qy, -qx], axis=-1), pose.dPhi
+
+
+def candidate_list(profile: ToothProfile) -> list[Candidate]:
+    out = []
+    for i, seg in enumerate(profile.segments):
+        signs = (1,) if isinstance(seg, Line) else (1, -1)
+        out += [Candidate(i, sg, seg.label) for sg in signs]
+    return out
+
+
+def solve_roots(profile: ToothProfile, kin: Kinematics, phi) -> Roots:
+    """All closed-form candidate roots of the meshing equation at the angles ``phi`` (rad)."""
+    phi = np.asarray(phi, float)
+    pose = kin.cs_pose(phi)
+    Q, D = relative_centre_terms(pose)
+    cands = candidate_list(profile)
+    n = len(cands)
+    s = np.empty((n, phi.size))
+    margin = np.empty((n, phi.size))
+    for j, cand in enumerate(cands):
+        seg = profile.segments[cand.segment]
+        s[j], margin[j] = _segment_root(seg, cand.sign, Q, D)
+    s_clip = np.clip(s, 0.0, profile.length)
+    pts = profile.point(np.where(np.isfinite(s_clip), s_clip, 0.0))
+    cs = to_cs(pts, pose)
+    return Roots(phi, cands, s, margin, pts, cs, pose)
+
+
+def _segment_root(seg, sign, Q, D):
+    """Arc length of the candidate root and its span margin (>= 0 inside) for one segment."""
+    if isinstance(seg, Arc):
+        u = Q - D[..., None] * np.asarray(seg.center)
+        a = np.arctan2(sign * u[..., 1], sign * u[..., 0])
+        mid = 0.5 * (seg.a0 + seg.a1)
+        half = 0.5 * abs(seg.a1 - seg.a0)
+        delta = np.angle(np.exp(1j * (a - mid)))
+        return seg.s_of(mid + delta), (half - np.abs(delta)) * seg.radius
+    if isinstance(seg, Line):
+        d = seg.direction_vector
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = ((Q - D[..., None] * np.asarray(seg.p0)) @ d) / D
+        lam = np.where(np.isfinite(lam), lam, -1e300)
+        return seg.s0 + lam, np.minimum(lam, seg.length - lam)
+    if isinstance(seg, Involute):
+        W = Q + D[..., None] * np.array([0.0, seg.r_m])
+        norm = np.hypot(W[..., 0], W[..., 1])
+        theta_w = np.arctan2(W[..., 0], W[..., 1])
+        with np.errstate(invalid="ignore"):
+            cosv = D * seg.base_radius / norm
+        ok = np.abs(cosv) <= 1.0
+        f = theta_w + sign * np.arccos(np.clip(cosv, -1.0, 1.0))
+        t = seg.theta_b - f
+        t = seg.theta_b - (seg.theta_b - t + np.pi) % TAU + np.pi  # nearest branch to theta_b
+        t = np.where(ok, t, np.nan)
+        marg = np.minimum(t - seg.t0, seg.t1 - t) * seg.base_radius * np.maximum(t, 1e-9)
+        marg = np.where(ok, marg, -1.0 - np.abs(np.abs(cosv) - 1.0))
+        return np.where(ok, seg.s_of(np.nan_to_num(t)), np.nan), marg
+    raise TypeError(type(seg))
+
+
+def meshing_function(profile: ToothProfile, kin: Kinematics, s, phi, relative: bool = True):
+    """``f(s, phi) = dX2/ds x dX2/dphi`` evaluated directly from the pose (broadcasting).
+
+    With ``relative`` it is divided by ``|dX2/ds| |dX2/dphi|`` (the sine of the angle between
+    the two derivatives), the residual the tests bound.
+    """
+    s, phi = np.broadcast_arrays(np.asarray(s, float), np.asarray(phi, float))
+    pose = kin.cs_pose(phi)
+    x = profile.point(s)
+    t = profile.tangent(s)
+    c, sn = np.cos(pose.Phi), np.sin(pose.Phi)
+    # dX2/ds = R t ; dX2/dphi = R'(Phi) Phi' X + p'
+    dxs = np.stack([t[..., 0] * c + t[..., 1] * sn, -t[..., 0] * sn + t[..., 1] * c], axis=-1)
+    rx = -x[..., 0] * sn + x[..., 1] * c
+    ry = -x[..., 0] * c - x[..., 1] * sn
+    dxp = np.stack([rx * pose.dPhi, ry * pose.dPhi], axis=-1) + pose.dp
+    f = dxs[..., 0] * dxp[..., 1] - dxs[..., 1] * dxp[..., 0]
+    if relative:
+        f = f / (np.hypot(*np.moveaxis(dxs, -1, 0)) * np.hypot(*np.moveaxis(dxp, -1, 0)))
+    return f
