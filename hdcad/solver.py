@@ -276,34 +276,36 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
         notes.append("no physical conjugate contact was found")
     return Solution(d, profile, kin, roots, physical, zone_of, domains, zones, gap, union, tic,
                     tic_range, junctions, jump, r_tip_cs, r_root_cs, flank, flank.r, theta_final,
-                    outline, math.degrees(zone_split), notes)
+                    outline, math.degrees(zone_split) if math.isfinite(zone_split) else None, notes)
 
 
 def _zone_split(roots: Roots, seg_index: int, phi) -> float:
-    """phi of the first fold (ds/dphi sign change) of the tip-most segment's roots at phi > 0."""
-    best = math.inf
+    """Angle separating the engagement zone from the ingression zone.
+
+    The tip-most flank segment (addendum arc, involute) is conjugate twice: its roots at
+    ``phi > 0`` either fold back (``ds/dphi`` changes sign, the double-conjugation turning
+    point) or leave the segment and come back later.  The split is the first fold, or the
+    middle of the first gap between its root runs, whichever comes first; ``+inf`` when the
+    segment has a single branch (everything is engagement).
+    """
+    events = []
+    union = np.zeros(phi.size, bool)
     for j, cand in enumerate(roots.candidates):
         if cand.segment != seg_index:
             continue
         ok = roots.in_span[j] & (phi > 0)
+        union |= ok
         for a, b in _runs(ok):
             if b - a < 3:
                 continue
             ds = np.diff(roots.s[j, a:b + 1])
             flips = np.flatnonzero(np.sign(ds[1:]) * np.sign(ds[:-1]) < 0)
             if flips.size:
-                best = min(best, float(phi[a + flips[0] + 1]))
-    if math.isfinite(best):
-        return best
-    # no fold: split in the middle of the widest gap between contacts at phi > 0
-    ok = roots.in_span.any(axis=0) & (phi > 0)
-    idx = np.flatnonzero(ok)
-    if idx.size > 1:
-        gaps = np.diff(idx)
-        k = int(np.argmax(gaps))
-        if gaps[k] > 1:
-            return float(0.5 * (phi[idx[k]] + phi[idx[k + 1]]))
-    return float(phi[-1]) + 1.0
+                events.append(float(phi[a + flips[0] + 1]))
+    runs = _runs(union)
+    if len(runs) >= 2:
+        events.append(float(0.5 * (phi[runs[0][1]] + phi[runs[1][0]])))
+    return min(events) if events else math.inf
 
 
 def _runs(mask):

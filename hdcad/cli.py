@@ -1,0 +1,127 @@
+"""Command line: ``hdcad solve [DESIGN.toml] [-o DIR] [--json]``.
+
+Exit codes: 0 success, 2 bad input (the message names the design key and the limit).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import DesignError
+
+
+def _load(path):
+    from .design import default_design, load_design
+    return load_design(path) if path else default_design()
+
+
+def _json_default(obj):
+    try:
+        return float(obj)
+    except (TypeError, ValueError):
+        return str(obj)
+
+
+def _clean(obj):
+    """NaN/inf -> None so that the JSON is strict."""
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def solution_json(sol) -> str:
+    return json.dumps(_clean(json.loads(json.dumps(sol.to_dict(), default=_json_default))),
+                      indent=2, allow_nan=False)
+
+
+def write_solution(sol, out, plots: bool = True) -> None:
+    """Write solution.json, the two tooth CSVs and (optionally) the plots into ``out``."""
+    import numpy as np
+    out.path("solution.json").write_text(solution_json(sol) + "\n")
+    np.savetxt(out.path("flexspline_tooth.csv"), sol.flexspline_tooth_xy(), delimiter=",",
+               header="x_mm,y_mm", comments="", fmt="%.9f")
+    np.savetxt(out.path("circular_spline_tooth.csv"), sol.cs_outline, delimiter=",",
+               header="x_mm,y_mm", comments="", fmt="%.9f")
+    if plots:
+        from .plots import plot_envelope, plot_phi_s
+        plot_phi_s(sol, out.path("phi_s.png"))
+        plot_envelope(sol, out.path("envelope.png"))
+
+
+def summary_table(sol) -> str:
+    lines = [f"hdcad solve: z1 = {sol.design.z1}, z2 = {sol.design.z2}, m = {sol.design.module:g} mm, "
+             f"{sol.design['wave_generator.type']} wave generator, {sol.design['wave_generator.model']} "
+             f"kinematics, w0 = {sol.design.w0:.4g} mm",
+             f"{'zone':<11} {'segment':<16} {'phi start':>10} {'phi end':>9} {'width':>7}"]
+    for dm in sol.domains:
+        lines.append(f"{dm.zone:<11} {dm.segment:<16} {dm.phi_start_deg:10.2f} {dm.phi_end_deg:9.2f} "
+                     f"{dm.width_deg:7.2f}")
+    for zone, dm in sol.zones.items():
+        if dm is None:
+            lines.append(f"{zone:<11} {'(none)':<16}")
+        else:
+            lines.append(f"{zone:<11} {'ALL':<16} {dm.phi_start_deg:10.2f} {dm.phi_end_deg:9.2f} "
+                         f"{dm.width_deg:7.2f}")
+    gap = "n/a" if not math.isfinite(sol.gap_deg) else f"{sol.gap_deg:.2f} deg"
+    lo, hi = sol.teeth_in_contact_range
+    lines += [f"gap between zones: {gap}   union: {sol.union_width_deg:.2f} deg",
+              f"teeth in contact (one torque direction, both waves): {sol.teeth_in_contact:.2f} "
+              f"(from {lo} to {hi} over the mesh cycle)",
+              f"junction tangent jump: {sol.junction_angle_jump_deg:.3f} deg "
+              f"({len(sol.junctions)} junction(s))"]
+    return "\n".join(lines)
+
+
+def cmd_solve(args) -> int:
+    design = _load(args.design)
+    from .solver import solve
+    sol = solve(design)
+    if args.json:
+        sys.stdout.write(solution_json(sol) + "\n")
+        return 0
+    from .atomic import OutputSet
+    with OutputSet(args.output) as out:
+        write_solution(sol, out, plots=not args.no_plots)
+    print(summary_table(sol))
+    print("wrote: " + ", ".join(str(p) for p in out.written))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="hdcad", description="Double-circular-arc harmonic drive design: "
+                                "conjugate teeth and solids.")
+    p.add_argument("--version", action="version", version=f"hdcad {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("solve", help="solve the meshing: domains, gap, CS profile, plots")
+    s.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    s.add_argument("-o", "--output", default="out", help="output folder (default: out)")
+    s.add_argument("--json", action="store_true", help="print solution.json to stdout, write nothing")
+    s.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    s.set_defaults(func=cmd_solve)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except DesignError as exc:
+        print(f"hdcad: error: {exc}", file=sys.stderr)
+        return 2
+    except (NotADirectoryError, PermissionError) as exc:
+        print(f"hdcad: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
