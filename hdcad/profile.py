@@ -233,6 +233,37 @@ class ToothProfile:
                 k[sel] = -1.0 / (seg.base_radius * seg.param(s[sel]))
         return k
 
+    def distance(self, points) -> np.ndarray:
+        """Exact distance from tooth-frame points ``(N, 2)`` to the right flank (root to tip).
+
+        Arcs and lines in closed form; involutes through a fine polyline (error < 1e-7 mm).
+        """
+        pts = np.atleast_2d(np.asarray(points, float))
+        best = np.full(len(pts), np.inf)
+        for seg in self.segments:
+            if isinstance(seg, Arc):
+                rel = pts - np.asarray(seg.center)
+                a = np.arctan2(rel[:, 1], rel[:, 0])
+                mid, half = 0.5 * (seg.a0 + seg.a1), 0.5 * abs(seg.a1 - seg.a0)
+                inside = np.abs(np.angle(np.exp(1j * (a - mid)))) <= half
+                d = np.where(inside, np.abs(np.hypot(rel[:, 0], rel[:, 1]) - seg.radius), np.inf)
+            elif isinstance(seg, Line):
+                u = seg.direction_vector
+                rel = pts - np.asarray(seg.p0)
+                lam = rel @ u
+                inside = (lam >= 0) & (lam <= seg.length)
+                d = np.where(inside, np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0]), np.inf)
+            else:
+                s = np.linspace(seg.s0, seg.s0 + seg.length, 4001)
+                poly = seg.point(s)
+                d = np.min(np.hypot(pts[:, None, 0] - poly[None, :, 0],
+                                    pts[:, None, 1] - poly[None, :, 1]), axis=1)
+            best = np.minimum(best, d)
+        ends = self.point(self.joints)
+        best = np.minimum(best, np.min(np.hypot(pts[:, None, 0] - ends[None, :, 0],
+                                                pts[:, None, 1] - ends[None, :, 1]), axis=1))
+        return best
+
     def sample(self, per_segment: int = 200) -> tuple[np.ndarray, np.ndarray]:
         """``(s, points)`` with ``per_segment`` points on each piece, joints shared once."""
         parts = [np.linspace(seg.s0, seg.s0 + seg.length, per_segment, endpoint=False)

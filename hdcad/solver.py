@@ -32,7 +32,8 @@ from .synthesis import (Flank, Junction, Piece, blend_corners, find_junctions, m
 from .wave_generator import WaveGenerator
 
 CONTACT_TOL_MM = 1e-5      # a root within this of the swept boundary is on it
-SLIVER_COEFF = 0.01        # boundary pieces shorter than this (radially, in modules) are no contact
+EDGE_TOL_MM = 1e-3         # an edge closer than this to the other part is in (edge) contact
+SLIVER_COEFF = 0.01        # junctions this close (radially, in modules) to the band ends are edges
 TOP_LAND = "top land"
 
 
@@ -75,6 +76,7 @@ class Solution:
     cs_flank_theta: np.ndarray
     cs_outline: np.ndarray            # one pitch, ordered by angle, CS frame
     zone_split_deg: float
+    edge_contacts: list[dict] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     # --- export --------------------------------------------------------------------------
@@ -105,6 +107,7 @@ class Solution:
             "teeth_in_contact": self.teeth_in_contact,
             "teeth_in_contact_range": list(self.teeth_in_contact_range),
             "junction_angle_jump_deg": self.junction_angle_jump_deg,
+            "edge_contacts": self.edge_contacts,
             "junctions": [dict(radius_mm=j.radius, angle_deg=math.degrees(j.theta), upper=j.upper,
                                lower=j.lower, jump_deg=j.jump_deg) for j in self.junctions],
             "profile_segments": [dict(label=s.label, s_start_mm=s.s0, length_mm=s.length)
@@ -193,19 +196,35 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     cs = roots.cs_point
     r_cs = np.hypot(cs[..., 0], cs[..., 1])
     th_cs = np.arctan2(cs[..., 0], cs[..., 1])
-    band = (r_cs >= r_tip_cs - 1e-9) & (r_cs <= r_top + 1e-9)
+    band_lo, band_hi = r_tip_cs - 1e-9, r_top + 1e-9
+    band = (r_cs >= band_lo) & (r_cs <= band_hi)
+    corner_pt = profile.point(profile.length)
+
+    def evaluate(kind, phis):
+        """(valid, r, theta) of candidate ``kind`` (or the tip corner, -1) at angles ``phis``."""
+        if kind >= 0:
+            rt = solve_roots(env_profile, kin, phis)
+            p, ok = rt.cs_point[kind], rt.margin[kind] >= 0
+        else:
+            p = to_cs(np.broadcast_to(corner_pt, phis.shape + (2,)), kin.cs_pose(phis))
+            ok = np.ones(phis.shape, bool)
+        r = np.hypot(p[:, 0], p[:, 1])
+        return ok & (r >= band_lo) & (r <= band_hi), r, np.arctan2(p[:, 0], p[:, 1])
+
     pieces: list[Piece] = []
+    zone_masks = (phi <= zone_split, phi >= zone_split)   # both hold the split sample
     for j, cand in enumerate(roots.candidates):
         for zone in (0, 1):
-            mask = in_span[j] & band[j] & (zone_of[j] == zone)
+            mask = in_span[j] & band[j] & zone_masks[zone]
             for run in monotone_runs(mask, r_cs[j]):
                 pieces.append(Piece("segment", j, ("engagement", "ingression")[zone], run,
                                     r_cs[j, run], th_cs[j, run]))
-    corner = to_cs(np.broadcast_to(profile.point(profile.length), phi.shape + (2,)), roots.pose)
+    corner = to_cs(np.broadcast_to(corner_pt, phi.shape + (2,)), roots.pose)
     r_c = np.hypot(corner[:, 0], corner[:, 1])
     th_c = np.arctan2(corner[:, 0], corner[:, 1])
-    for run in monotone_runs((r_c >= r_tip_cs - 1e-9) & (r_c <= r_top + 1e-9), r_c):
+    for run in monotone_runs((r_c >= band_lo) & (r_c <= band_hi), r_c):
         pieces.append(Piece("corner", -1, "", run, r_c[run], th_c[run]))
+    _refine_piece_ends(pieces, phi, evaluate, zone_split)
     r_grid = np.linspace(r_tip_cs, r_top, 1601)
     flank = swept_boundary(pieces, r_grid)
     if np.isnan(flank.theta_env).any():
@@ -215,14 +234,7 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     env_at = np.interp(r_cs, flank.r, flank.theta_env)
     on_boundary = th_cs >= env_at - CONTACT_TOL_MM / np.maximum(r_cs, 1e-9)
     physical = in_span & band & on_boundary
-    # pieces forming less than SLIVER of the CS flank are kept as bounds but are not contacts
     sliver = SLIVER_COEFF * m
-    dr = flank.r[1] - flank.r[0]
-    for a, b in _runs_of_labels(flank.active):
-        pc = pieces[flank.active[a]] if flank.active[a] >= 0 else None
-        if pc is not None and pc.source == "segment" and (b - a + 1) * dr < sliver:
-            sel = (pc.r >= flank.r[a] - dr) & (pc.r <= flank.r[b] + dr)
-            physical[pc.candidate, pc.index[sel]] = False
     top_land = np.array([c.segment >= n_flank for c in roots.candidates])
     physical[top_land] = False      # the top land only bounds the sweep; not a flank contact
 
@@ -271,12 +283,89 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     if half > 0 and junctions:
         theta_final = blend_corners(flank.r, flank.theta_env, [j.radius for j in junctions], half)
     outline = _cs_outline(flank.r, theta_final, r_tip_cs, r_root_cs, d.z2, m)
+    edges = _edge_contacts(profile, roots, phi, r_c, th_c, flank.r, theta_final, band_lo, band_hi)
     notes = []
     if not physical.any():
         notes.append("no physical conjugate contact was found")
     return Solution(d, profile, kin, roots, physical, zone_of, domains, zones, gap, union, tic,
                     tic_range, junctions, jump, r_tip_cs, r_root_cs, flank, flank.r, theta_final,
-                    outline, math.degrees(zone_split) if math.isfinite(zone_split) else None, notes)
+                    outline, math.degrees(zone_split) if math.isfinite(zone_split) else None,
+                    edges, notes)
+
+
+def _edge_contacts(profile, roots, phi, r_c, th_c, r_flank, th_flank, band_lo, band_hi):
+    """Where an *edge* touches (within EDGE_TOL_MM): the FS tip corner on the CS flank, or the
+    CS tip edge on the FS flank.  Edge contact is what a conjugate design tries to avoid."""
+    out = []
+    deg = np.degrees(phi)
+    # FS tip corner against the CS flank (radial-angle distance, then exact polyline distance)
+    in_band = (r_c >= band_lo) & (r_c <= band_hi)
+    ang_gap = (np.interp(r_c, r_flank, th_flank) - th_c) * r_c
+    near = np.flatnonzero(in_band & (ang_gap < 2 * EDGE_TOL_MM))
+    gap_c = np.full(phi.size, np.inf)
+    if near.size:
+        flank_xy = polar_to_xy(r_flank, th_flank)
+        pts = np.stack([r_c[near] * np.sin(th_c[near]), r_c[near] * np.cos(th_c[near])], axis=1)
+        gap_c[near] = _point_polyline_distance(pts, flank_xy)
+    # CS tip edge against the FS flank, in the tooth frame
+    q = np.array([r_flank[0] * math.sin(th_flank[0]), r_flank[0] * math.cos(th_flank[0])])
+    pose = roots.pose
+    rel = q - pose.p
+    c, s = np.cos(pose.Phi), np.sin(pose.Phi)
+    local = np.stack([rel[:, 0] * c - rel[:, 1] * s, rel[:, 0] * s + rel[:, 1] * c], axis=1)
+    gap_e = profile.distance(local)
+    for kind, gap in (("flexspline tip corner", gap_c), ("circular-spline tip edge", gap_e)):
+        for a, b in _runs(gap < EDGE_TOL_MM):
+            out.append({"edge": kind, "phi_start_deg": round(float(deg[a]), 4),
+                        "phi_end_deg": round(float(deg[b]), 4),
+                        "min_gap_mm": float(gap[a:b + 1].min())})
+    return out
+
+
+def _point_polyline_distance(points, poly):
+    a, b = poly[:-1], poly[1:]
+    ab = b - a
+    rel = points[:, None, :] - a[None, :, :]
+    t = np.clip((rel * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-300), 0.0, 1.0)
+    proj = a[None] + t[..., None] * ab[None]
+    return np.min(np.hypot(*(points[:, None, :] - proj).transpose(2, 0, 1)), axis=1)
+
+
+def _refine_piece_ends(pieces, phi, evaluate, zone_split, iterations=32):
+    """Extend each piece to the exact angle where its root leaves the segment span or the CS
+    band (bisection, all ends at once per candidate), so that no sliver of the boundary is lost
+    between grid samples.  Ends at the zone split or at a turn in radius are left as they are."""
+    n = phi.size
+    jobs = []          # (piece, at_start, phi_in, phi_out)
+    for pc in pieces:
+        for at_start in (True, False):
+            i = pc.index[0] if at_start else pc.index[-1]
+            k = i - 1 if at_start else i + 1
+            if not 0 <= k < n or phi[i] == zone_split:
+                continue
+            kind = pc.candidate if pc.source == "segment" else -1
+            valid, _, _ = evaluate(kind, phi[[k]])
+            if not valid[0]:
+                jobs.append((pc, at_start, kind, phi[i], phi[k]))
+    by_kind: dict[int, list] = {}
+    for job in jobs:
+        by_kind.setdefault(job[2], []).append(job)
+    for kind, group in by_kind.items():
+        lo = np.array([g[3] for g in group])      # valid side
+        hi = np.array([g[4] for g in group])      # invalid side
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            ok, _, _ = evaluate(kind, mid)
+            lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+        ok, r, th = evaluate(kind, lo)
+        for g, rr, tt, good in zip(group, r, th, ok):
+            if not good:
+                continue
+            pc, at_start = g[0], g[1]
+            if at_start:
+                pc.r, pc.theta = np.concatenate([[rr], pc.r]), np.concatenate([[tt], pc.theta])
+            else:
+                pc.r, pc.theta = np.concatenate([pc.r, [rr]]), np.concatenate([pc.theta, [tt]])
 
 
 def _zone_split(roots: Roots, seg_index: int, phi) -> float:
