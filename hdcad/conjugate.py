@@ -91,20 +91,27 @@ def candidate_list(profile: ToothProfile) -> list[Candidate]:
     return out
 
 
-def solve_roots(profile: ToothProfile, kin: Kinematics, phi) -> Roots:
-    """All closed-form candidate roots of the meshing equation at the angles ``phi`` (rad)."""
+def solve_roots(profile: ToothProfile, kin: Kinematics, phi, only=None) -> Roots:
+    """All closed-form candidate roots of the meshing equation at the angles ``phi`` (rad).
+
+    ``only``: indices into :func:`candidate_list` to evaluate (default: all).
+    """
     phi = np.asarray(phi, float)
     pose = kin.cs_pose(phi)
     Q, D = relative_centre_terms(pose)
     cands = candidate_list(profile)
+    if only is not None:
+        cands = [cands[i] for i in only]
     n = len(cands)
     s = np.empty((n, phi.size))
     margin = np.empty((n, phi.size))
+    pts = np.empty((n, phi.size, 2))
     for j, cand in enumerate(cands):
         seg = profile.segments[cand.segment]
         s[j], margin[j] = _segment_root(seg, cand.sign, Q, D)
-    s_clip = np.clip(s, 0.0, profile.length)
-    pts = profile.point(np.where(np.isfinite(s_clip), s_clip, 0.0))
+        # the candidate's point on its own segment (clamped into the span outside it)
+        s_seg = np.clip(np.nan_to_num(s[j], nan=seg.s0), seg.s0, seg.s0 + seg.length)
+        pts[j] = seg.point(s_seg)
     cs = to_cs(pts, pose)
     return Roots(phi, cands, s, margin, pts, cs, pose)
 
@@ -116,7 +123,7 @@ def _segment_root(seg, sign, Q, D):
         a = np.arctan2(sign * u[..., 1], sign * u[..., 0])
         mid = 0.5 * (seg.a0 + seg.a1)
         half = 0.5 * abs(seg.a1 - seg.a0)
-        delta = np.angle(np.exp(1j * (a - mid)))
+        delta = (a - mid + np.pi) % TAU - np.pi
         return seg.s_of(mid + delta), (half - np.abs(delta)) * seg.radius
     if isinstance(seg, Line):
         d = seg.direction_vector

@@ -86,7 +86,7 @@ class Kinematics:
     """
 
     def __init__(self, r_m: float, wave_generator: WaveGenerator, z1: int, z2: int,
-                 model: str = "precise", table_size: int = 2048):
+                 model: str = "precise", table_size: int = 1024):
         if model not in MODELS:
             raise DesignError("wave_generator.model", f"= {model!r} is not one of {', '.join(MODELS)}")
         if not 0.0 < wave_generator.w0 < 0.2 * r_m:
@@ -132,7 +132,10 @@ class Kinematics:
         def excess(amp):
             return self._quarter_length(top - amp, amp, grid).sum() - HALF_PI * self.r_m
 
-        amp = brentq(excess, 0.5 * self.w0, 2.0 * self.w0, xtol=1e-15, rtol=1e-15)
+        # secant from the second-order estimate (the excess is smooth and nearly linear in amp)
+        amp = _secant(excess, self.w0, self.w0 * (1.0 + self.w0 / self.r_m))
+        if not 0.5 * self.w0 < amp < 2.0 * self.w0 or abs(excess(amp)) > 1e-12 * self.r_m:
+            amp = brentq(excess, 0.5 * self.w0, 2.0 * self.w0, xtol=1e-15, rtol=1e-15)
         self._r0, self._amp = top - amp, amp
         seg = self._quarter_length(self._r0, amp, grid)
         phi = np.concatenate([[0.0], np.cumsum(seg)]) / self.r_m
@@ -206,6 +209,18 @@ class Kinematics:
         ps = self.pose(nodes)
         speed = np.hypot(ps.drho, ps.rho * ps.dphi1)
         return float(((speed * _GL_W).sum(axis=1) * half).sum())
+
+
+def _secant(f, x0, x1, iterations=30):
+    f0, f1 = f(x0), f(x1)
+    for _ in range(iterations):
+        if f1 == f0:
+            break
+        x0, x1 = x1, x1 - f1 * (x1 - x0) / (f1 - f0)
+        f0, f1 = f1, f(x1)
+        if abs(x1 - x0) <= 1e-15 * abs(x1):
+            break
+    return x1
 
 
 def _by_quarter_symmetry(spline, x):

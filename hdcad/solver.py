@@ -33,7 +33,8 @@ from .wave_generator import WaveGenerator
 
 CONTACT_TOL_MM = 1e-5      # a root within this of the swept boundary is on it
 EDGE_TOL_MM = 1e-3         # an edge closer than this to the other part is in (edge) contact
-SLIVER_COEFF = 0.01        # junctions this close (radially, in modules) to the band ends are edges
+SLIVER_COEFF = 0.01        # contacts over less CS flank than this (in modules) are marginal;
+                           # junctions this close (radially) to the band ends are edges
 TOP_LAND = "top land"
 
 
@@ -77,6 +78,7 @@ class Solution:
     cs_outline: np.ndarray            # one pitch, ordered by angle, CS frame
     zone_split_deg: float
     edge_contacts: list[dict] = field(default_factory=list)
+    marginal_contacts: list[Domain] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
 
     # --- export --------------------------------------------------------------------------
@@ -108,6 +110,7 @@ class Solution:
             "teeth_in_contact_range": list(self.teeth_in_contact_range),
             "junction_angle_jump_deg": self.junction_angle_jump_deg,
             "edge_contacts": self.edge_contacts,
+            "marginal_contacts": [_domain_dict(x) for x in self.marginal_contacts],
             "junctions": [dict(radius_mm=j.radius, angle_deg=math.degrees(j.theta), upper=j.upper,
                                lower=j.lower, jump_deg=j.jump_deg) for j in self.junctions],
             "profile_segments": [dict(label=s.label, s_start_mm=s.s0, length_mm=s.length)
@@ -200,14 +203,18 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     band = (r_cs >= band_lo) & (r_cs <= band_hi)
     corner_pt = profile.point(profile.length)
 
-    def evaluate(kind, phis):
-        """(valid, r, theta) of candidate ``kind`` (or the tip corner, -1) at angles ``phis``."""
-        if kind >= 0:
-            rt = solve_roots(env_profile, kin, phis)
-            p, ok = rt.cs_point[kind], rt.margin[kind] >= 0
-        else:
-            p = to_cs(np.broadcast_to(corner_pt, phis.shape + (2,)), kin.cs_pose(phis))
-            ok = np.ones(phis.shape, bool)
+    def evaluate(kinds, phis):
+        """(valid, r, theta) at ``phis[i]`` of candidate ``kinds[i]`` (-1: the tip corner)."""
+        rt = solve_roots(env_profile, kin, phis)
+        sel = np.maximum(kinds, 0)
+        cols = np.arange(phis.size)
+        p = rt.cs_point[sel, cols]
+        ok = rt.margin[sel, cols] >= 0
+        corner = kinds < 0
+        if corner.any():
+            p = np.where(corner[:, None], to_cs(np.broadcast_to(corner_pt, phis.shape + (2,)),
+                                                rt.pose), p)
+            ok = ok | corner
         r = np.hypot(p[:, 0], p[:, 1])
         return ok & (r >= band_lo) & (r <= band_hi), r, np.arctan2(p[:, 0], p[:, 1])
 
@@ -224,7 +231,8 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     th_c = np.arctan2(corner[:, 0], corner[:, 1])
     for run in monotone_runs((r_c >= band_lo) & (r_c <= band_hi), r_c):
         pieces.append(Piece("corner", -1, "", run, r_c[run], th_c[run]))
-    _refine_piece_ends(pieces, phi, evaluate, zone_split)
+    grid_ok = np.vstack([in_span & band, ((r_c >= band_lo) & (r_c <= band_hi))[None]])
+    _refine_piece_ends(pieces, phi, evaluate, grid_ok)
     r_grid = np.linspace(r_tip_cs, r_top, 1601)
     flank = swept_boundary(pieces, r_grid)
     if np.isnan(flank.theta_env).any():
@@ -240,20 +248,26 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
 
     # --- domains ---------------------------------------------------------------------------
     domains: list[Domain] = []
+    marginal: list[Domain] = []
     deg = np.degrees(phi)
     seg_labels = profile.labels
     for zone_i, zone in enumerate(("engagement", "ingression")):
         for seg_i, label in enumerate(seg_labels):
             mask = np.zeros(phi.size, bool)
             s_vals = np.full(phi.size, np.nan)
+            pts = np.full((phi.size, 2), np.nan)
             for j, cand in enumerate(roots.candidates):
                 if cand.segment == seg_i:
                     sel = physical[j] & (zone_of[j] == zone_i)
                     mask |= sel
                     s_vals = np.where(sel, roots.s[j], s_vals)
+                    pts = np.where(sel[:, None], cs[j], pts)
             for a, b in _runs(mask):
-                domains.append(Domain(zone, label, float(deg[a]), float(deg[b]),
-                                      float(s_vals[a]), float(s_vals[b])))
+                dm = Domain(zone, label, float(deg[a]), float(deg[b]), float(s_vals[a]),
+                            float(s_vals[b]))
+                # contact over less than SLIVER of CS flank: marginal (grazing at an edge)
+                length = float(np.hypot(*np.diff(pts[a:b + 1], axis=0).T).sum()) if b > a else 0.0
+                (domains if length >= sliver else marginal).append(dm)
     domains.sort(key=lambda x: (x.zone != "engagement", x.phi_start_deg))
     zones: dict[str, Domain | None] = {}
     for zone in ("engagement", "ingression"):
@@ -264,7 +278,9 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     # zones that meet at the fold are one grid step apart: that is no gap
     gap = (max(0.0, ing.phi_start_deg - eng.phi_end_deg - step) if (eng and ing)
            else float("nan"))
-    any_contact = physical.any(axis=0)
+    any_contact = np.zeros(phi.size, bool)
+    for dm in domains:
+        any_contact |= (deg >= dm.phi_start_deg - 1e-9) & (deg <= dm.phi_end_deg + 1e-9)
     union = float(any_contact.sum() * step) if any_contact.any() else 0.0
     tic, tic_range = _teeth_in_contact(any_contact, phi, d.z1)
 
@@ -290,7 +306,7 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     return Solution(d, profile, kin, roots, physical, zone_of, domains, zones, gap, union, tic,
                     tic_range, junctions, jump, r_tip_cs, r_root_cs, flank, flank.r, theta_final,
                     outline, math.degrees(zone_split) if math.isfinite(zone_split) else None,
-                    edges, notes)
+                    edges, marginal, notes)
 
 
 def _edge_contacts(profile, roots, phi, r_c, th_c, r_flank, th_flank, band_lo, band_hi):
@@ -306,14 +322,17 @@ def _edge_contacts(profile, roots, phi, r_c, th_c, r_flank, th_flank, band_lo, b
     if near.size:
         flank_xy = polar_to_xy(r_flank, th_flank)
         pts = np.stack([r_c[near] * np.sin(th_c[near]), r_c[near] * np.cos(th_c[near])], axis=1)
-        gap_c[near] = _point_polyline_distance(pts, flank_xy)
+        gap_c[near] = _point_polyline_distance(pts, flank_xy, r_flank)
     # CS tip edge against the FS flank, in the tooth frame
     q = np.array([r_flank[0] * math.sin(th_flank[0]), r_flank[0] * math.cos(th_flank[0])])
     pose = roots.pose
     rel = q - pose.p
     c, s = np.cos(pose.Phi), np.sin(pose.Phi)
     local = np.stack([rel[:, 0] * c - rel[:, 1] * s, rel[:, 0] * s + rel[:, 1] * c], axis=1)
-    gap_e = profile.distance(local)
+    gap_e = np.full(phi.size, np.inf)
+    reach = (local[:, 1] > profile.root_radius - profile.r_m - EDGE_TOL_MM) & \
+        (local[:, 1] < profile.tip_radius - profile.r_m + EDGE_TOL_MM) & (np.abs(local[:, 0]) < profile.module * 2)
+    gap_e[reach] = profile.distance(local[reach])
     for kind, gap in (("flexspline tip corner", gap_c), ("circular-spline tip edge", gap_e)):
         for a, b in _runs(gap < EDGE_TOL_MM):
             out.append({"edge": kind, "phi_start_deg": round(float(deg[a]), 4),
@@ -322,50 +341,56 @@ def _edge_contacts(profile, roots, phi, r_c, th_c, r_flank, th_flank, band_lo, b
     return out
 
 
-def _point_polyline_distance(points, poly):
-    a, b = poly[:-1], poly[1:]
-    ab = b - a
-    rel = points[:, None, :] - a[None, :, :]
+def _point_polyline_distance(points, poly, radii=None, window=24):
+    """Distance from points to a polyline.  With ``radii`` (the polyline's increasing radius
+    per vertex, a polar graph) only the ``window`` segments either side of each point's radius
+    are searched."""
+    a_all, b_all = poly[:-1], poly[1:]
+    if radii is None:
+        seg = np.broadcast_to(np.arange(len(a_all)), (len(points), len(a_all)))
+    else:
+        r = np.hypot(points[:, 0], points[:, 1])
+        centre = np.searchsorted(radii, r)
+        seg = np.clip(centre[:, None] + np.arange(-window, window + 1)[None, :], 0, len(a_all) - 1)
+    a, ab = a_all[seg], (b_all - a_all)[seg]
+    rel = points[:, None, :] - a
     t = np.clip((rel * ab).sum(-1) / np.maximum((ab * ab).sum(-1), 1e-300), 0.0, 1.0)
-    proj = a[None] + t[..., None] * ab[None]
-    return np.min(np.hypot(*(points[:, None, :] - proj).transpose(2, 0, 1)), axis=1)
+    d = rel - t[..., None] * ab
+    return np.sqrt((d * d).sum(-1)).min(axis=1)
 
 
-def _refine_piece_ends(pieces, phi, evaluate, zone_split, iterations=32):
+def _refine_piece_ends(pieces, phi, evaluate, grid_ok, iterations=16):
     """Extend each piece to the exact angle where its root leaves the segment span or the CS
-    band (bisection, all ends at once per candidate), so that no sliver of the boundary is lost
-    between grid samples.  Ends at the zone split or at a turn in radius are left as they are."""
+    band (bisection, all ends of one candidate at once), so that no sliver of the boundary is
+    lost between grid samples.  ``grid_ok[j]`` is that condition on the grid for candidate ``j``
+    (last row: the tip corner).  Ends at the zone split or at a turn in radius stay as they are.
+    16 halvings of a 0.01 deg step leave 1.5e-7 deg (1e-7 mm on the flank)."""
     n = phi.size
-    jobs = []          # (piece, at_start, phi_in, phi_out)
+    jobs = []                                     # (piece, at_start, kind, phi_in, phi_out)
     for pc in pieces:
+        kind = pc.candidate if pc.source == "segment" else -1
         for at_start in (True, False):
             i = pc.index[0] if at_start else pc.index[-1]
             k = i - 1 if at_start else i + 1
-            if not 0 <= k < n or phi[i] == zone_split:
-                continue
-            kind = pc.candidate if pc.source == "segment" else -1
-            valid, _, _ = evaluate(kind, phi[[k]])
-            if not valid[0]:
+            if 0 <= k < n and not grid_ok[kind, k]:
                 jobs.append((pc, at_start, kind, phi[i], phi[k]))
-    by_kind: dict[int, list] = {}
-    for job in jobs:
-        by_kind.setdefault(job[2], []).append(job)
-    for kind, group in by_kind.items():
-        lo = np.array([g[3] for g in group])      # valid side
-        hi = np.array([g[4] for g in group])      # invalid side
-        for _ in range(iterations):
-            mid = 0.5 * (lo + hi)
-            ok, _, _ = evaluate(kind, mid)
-            lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
-        ok, r, th = evaluate(kind, lo)
-        for g, rr, tt, good in zip(group, r, th, ok):
-            if not good:
-                continue
-            pc, at_start = g[0], g[1]
-            if at_start:
-                pc.r, pc.theta = np.concatenate([[rr], pc.r]), np.concatenate([[tt], pc.theta])
-            else:
-                pc.r, pc.theta = np.concatenate([pc.r, [rr]]), np.concatenate([pc.theta, [tt]])
+    if not jobs:
+        return
+    kinds = np.array([g[2] for g in jobs])
+    lo = np.array([g[3] for g in jobs])           # valid side
+    hi = np.array([g[4] for g in jobs])           # invalid side
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        ok, _, _ = evaluate(kinds, mid)
+        lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+    ok, r, th = evaluate(kinds, lo)
+    for (pc, at_start, _, _, _), rr, tt, good in zip(jobs, r, th, ok):
+        if not good:
+            continue
+        if at_start:
+            pc.r, pc.theta = np.concatenate([[rr], pc.r]), np.concatenate([[tt], pc.theta])
+        else:
+            pc.r, pc.theta = np.concatenate([pc.r, [rr]]), np.concatenate([pc.theta, [tt]])
 
 
 def _zone_split(roots: Roots, seg_index: int, phi) -> float:

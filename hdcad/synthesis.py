@@ -36,12 +36,13 @@ class Piece:
     r: np.ndarray
     theta: np.ndarray
 
-    def theta_at(self, r):
-        """theta at radii ``r`` inside the piece's radius range (NaN outside)."""
+    def theta_at(self, r, reach=1e-6):
+        """theta at radii ``r`` inside the piece's radius range (NaN outside).  Ends refined to
+        a band edge stop within ~1e-7 mm of it: ``reach`` (mm) holds the end value that far."""
         order = np.argsort(self.r)
         rr, tt = self.r[order], self.theta[order]
         out = np.interp(r, rr, tt)
-        return np.where((r >= rr[0]) & (r <= rr[-1]), out, np.nan)
+        return np.where((r >= rr[0] - reach) & (r <= rr[-1] + reach), out, np.nan)
 
     def slope_at(self, r):
         order = np.argsort(self.r)

@@ -109,7 +109,8 @@ def test_no_unreported_contact(sweep):
     numerical noise (~1e-9 mm), checked on a 0.1 deg grid at least 0.1 deg from every contact."""
     sol = sweep.sol
     spans = [(d.phi_start_deg, d.phi_end_deg) for d in sol.domains] + \
-        [(e["phi_start_deg"], e["phi_end_deg"]) for e in sol.edge_contacts]
+        [(e["phi_start_deg"], e["phi_end_deg"]) for e in sol.edge_contacts] + \
+        [(d.phi_start_deg, d.phi_end_deg) for d in sol.marginal_contacts]
     probes = [p for p in np.arange(-89.95, 90.0, 0.1)
               if not any(a - 0.1 <= p <= b + 0.1 for a, b in spans)]
     assert len(probes) > 1000
