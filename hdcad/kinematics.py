@@ -31,8 +31,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
-from scipy.optimize import brentq
 
 from .errors import DesignError
 from .wave_generator import Shape, WaveGenerator
@@ -135,14 +133,15 @@ class Kinematics:
         # secant from the second-order estimate (the excess is smooth and nearly linear in amp)
         amp = _secant(excess, self.w0, self.w0 * (1.0 + self.w0 / self.r_m))
         if not 0.5 * self.w0 < amp < 2.0 * self.w0 or abs(excess(amp)) > 1e-12 * self.r_m:
+            from scipy.optimize import brentq     # fallback only; keeps the import light
             amp = brentq(excess, 0.5 * self.w0, 2.0 * self.w0, xtol=1e-15, rtol=1e-15)
         self._r0, self._amp = top - amp, amp
         seg = self._quarter_length(self._r0, amp, grid)
         phi = np.concatenate([[0.0], np.cumsum(seg)]) / self.r_m
         phi[-1] = HALF_PI  # exact by construction (to quadrature accuracy)
         dphi = self._arc_integrand(grid, self._r0, amp) / self.r_m
-        self._theta_of_phi = CubicHermiteSpline(phi, grid, 1.0 / dphi)
-        self._phi_of_theta = CubicHermiteSpline(grid, phi, dphi)
+        self._theta_of_phi = Hermite(phi, grid, 1.0 / dphi)
+        self._phi_of_theta = Hermite(grid, phi, dphi)
 
     def theta_of_phi(self, phi):
         """Deformed polar angle of material angle ``phi`` (precise model), any real ``phi``."""
@@ -209,6 +208,24 @@ class Kinematics:
         ps = self.pose(nodes)
         speed = np.hypot(ps.drho, ps.rho * ps.dphi1)
         return float(((speed * _GL_W).sum(axis=1) * half).sum())
+
+
+class Hermite:
+    """Piecewise cubic Hermite interpolant through ``(x, y)`` with slopes ``dy`` (x increasing).
+
+    (scipy.interpolate.CubicHermiteSpline does the same; this keeps ``import hdcad`` fast.)"""
+
+    def __init__(self, x, y, dy):
+        self.x, self.y, self.dy = (np.asarray(v, float) for v in (x, y, dy))
+
+    def __call__(self, xq):
+        xq = np.asarray(xq, float)
+        i = np.clip(np.searchsorted(self.x, xq) - 1, 0, self.x.size - 2)
+        x0, h = self.x[i], self.x[i + 1] - self.x[i]
+        t = (xq - x0) / h
+        t2, t3 = t * t, t * t * t
+        return ((2 * t3 - 3 * t2 + 1) * self.y[i] + (t3 - 2 * t2 + t) * h * self.dy[i]
+                + (-2 * t3 + 3 * t2) * self.y[i + 1] + (t3 - t2) * h * self.dy[i + 1])
 
 
 def _secant(f, x0, x1, iterations=30):

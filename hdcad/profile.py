@@ -234,10 +234,8 @@ class ToothProfile:
         return k
 
     def distance(self, points) -> np.ndarray:
-        """Exact distance from tooth-frame points ``(N, 2)`` to the right flank (root to tip).
-
-        Arcs and lines in closed form; involutes through a fine polyline (error < 1e-7 mm).
-        """
+        """Exact distance from tooth-frame points ``(N, 2)`` to the right flank (root to tip),
+        in closed form for arcs, lines and involutes."""
         pts = np.atleast_2d(np.asarray(points, float))
         best = np.full(len(pts), np.inf)
         for seg in self.segments:
@@ -254,10 +252,19 @@ class ToothProfile:
                 inside = (lam >= 0) & (lam <= seg.length)
                 d = np.where(inside, np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0]), np.inf)
             else:
-                s = np.linspace(seg.s0, seg.s0 + seg.length, 4001)
-                poly = seg.point(s)
-                d = np.min(np.hypot(pts[:, None, 0] - poly[None, :, 0],
-                                    pts[:, None, 1] - poly[None, :, 1]), axis=1)
+                # the normal of an involute is tangent to its base circle: the foot point's
+                # roll angle follows from P . e(f) = r_b (two candidates)
+                g = pts + np.array([0.0, seg.r_m])
+                rg = np.hypot(g[:, 0], g[:, 1])
+                ang = np.arctan2(g[:, 0], g[:, 1])
+                half = np.arccos(np.clip(seg.base_radius / np.maximum(rg, 1e-300), -1.0, 1.0))
+                d = np.full(len(pts), np.inf)
+                for sign in (1.0, -1.0):
+                    t = seg.theta_b - (ang + sign * half)
+                    t = seg.theta_b - ((seg.theta_b - t + np.pi) % TAU - np.pi)
+                    ok = (t >= seg.t0) & (t <= seg.t1) & (rg >= seg.base_radius)
+                    foot = seg.point_at(np.where(ok, t, seg.t0))
+                    d = np.minimum(d, np.where(ok, np.hypot(*(pts - foot).T), np.inf))
             best = np.minimum(best, d)
         ends = self.point(self.joints)
         best = np.minimum(best, np.min(np.hypot(pts[:, None, 0] - ends[None, :, 0],
@@ -570,7 +577,7 @@ def involute_tooth(*, module: float, z: int, r_m: float, ds: float, ha: float, h
     if not (g_lo < 0 < g_hi):
         raise DesignError(KEY + "rho_f", f"= {rho_f:g}: no root fillet tangent to the involute and the "
                           "root circle (the base circle lies below the fillet); change rho_f or hf")
-    from scipy.optimize import brentq
+    from scipy.optimize import brentq      # only the involute needs it
     t_f = brentq(lambda t: fillet_gap(t)[0], lo, hi, xtol=1e-14)
     _, cf = fillet_gap(t_f)
     inv_pt = Involute("x", rb, theta_b, t_f, t_f, r_m).point_at(t_f)

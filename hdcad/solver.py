@@ -359,12 +359,12 @@ def _point_polyline_distance(points, poly, radii=None, window=24):
     return np.sqrt((d * d).sum(-1)).min(axis=1)
 
 
-def _refine_piece_ends(pieces, phi, evaluate, grid_ok, iterations=16):
+def _refine_piece_ends(pieces, phi, evaluate, grid_ok, iterations=12):
     """Extend each piece to the exact angle where its root leaves the segment span or the CS
     band (bisection, all ends of one candidate at once), so that no sliver of the boundary is
     lost between grid samples.  ``grid_ok[j]`` is that condition on the grid for candidate ``j``
     (last row: the tip corner).  Ends at the zone split or at a turn in radius stay as they are.
-    16 halvings of a 0.01 deg step leave 1.5e-7 deg (1e-7 mm on the flank)."""
+    12 halvings of a 0.01 deg step leave 2.4e-6 deg (below 1e-6 mm on the flank)."""
     n = phi.size
     jobs = []                                     # (piece, at_start, kind, phi_in, phi_out)
     for pc in pieces:

@@ -160,7 +160,8 @@ def elliptical_cam_shape(r_m: float, w0: float, offset: float, harmonics: int = 
     rho = np.hypot(px, py)
     spec = np.fft.rfft(rho) / n
     c = 2 * spec.real[1:harmonics + 1]        # cos(2 k theta) terms: rho is pi-periodic on [0, pi)
-    return FourierShape(c, "elliptical-cam"), (a, b)
+    keep = np.flatnonzero(np.abs(c) > 1e-13 * np.abs(c[0]))   # above the FFT noise floor
+    return FourierShape(c[:keep[-1] + 1], "elliptical-cam"), (a, b)
 
 
 def _parallel(a, b, d, t):

@@ -176,3 +176,16 @@ def test_involute_flank_is_an_involute():
     a_p = math.acos(inv.base_radius / r_p)
     half = inv.theta_b - (math.tan(a_p) - a_p)
     assert 2 * half * r_p == pytest.approx(1.5708 * D.module, rel=1e-12)
+
+
+@pytest.mark.parametrize("name,prof", list(profiles()))
+def test_distance_to_flank_against_dense_sampling(name, prof):
+    rng = np.random.default_rng(1)
+    s = rng.uniform(0.02, 0.98, 300) * prof.length
+    normal = prof.tangent(s) @ np.array([[0.0, -1.0], [1.0, 0.0]])    # rotate tangent by -90 deg
+    offset = rng.uniform(-0.05, 0.05, s.size)
+    pts = prof.point(s) + offset[:, None] * normal
+    dense = prof.point(np.linspace(0, prof.length, 200001))
+    brute = np.array([np.hypot(*(dense - p).T).min() for p in pts])
+    exact = prof.distance(pts)
+    assert np.abs(exact - brute).max() < 2e-8
