@@ -96,6 +96,37 @@ def cmd_solve(args) -> int:
     return 0
 
 
+def cmd_check(args) -> int:
+    design = _load(args.design)
+    from .solver import build_kinematics, solve
+    from .interference import check_2d
+    from .errors import DesignError as _DE
+    if args.positions < 1 or args.positions > 100000:
+        raise _DE("", f"-n/--positions = {args.positions} must lie in [1, 100000]")
+    sol = solve(design)
+    kin = None
+    if args.w0_coeff is not None:
+        kin = build_kinematics(design.with_values({"wave_generator.w0_coeff": args.w0_coeff}))
+    result = check_2d(sol, args.positions, args.span, progress=not args.quiet, kinematics=kin)
+    from .atomic import OutputSet
+    with OutputSet(args.output) as out:
+        data = result.to_dict()
+        data["off_design_w0_coeff"] = args.w0_coeff
+        data["solver_teeth_in_contact"] = sol.teeth_in_contact
+        out.path("check.json").write_text(json.dumps(_clean(data), indent=1) + "\n")
+        if not args.no_plots:
+            from .plots import plot_check
+            plot_check(result, out.path("check.png"))
+    tic = [p.teeth_in_contact for p in result.positions]
+    print(f"hdcad check: {len(result.positions)} positions ({args.span}), every tooth; "
+          f"{'INTERFERENCE' if result.interfering else 'clear'}: max overlap depth "
+          f"{result.max_depth * 1000:.3f} um, max overlap area {result.max_overlap_area:.3g} mm^2")
+    print(f"teeth in contact (loaded flank): {min(tic)} to {max(tic)} "
+          f"(solver: {sol.teeth_in_contact:.2f})")
+    print("wrote: " + ", ".join(str(p) for p in out.written))
+    return 1 if result.interfering else 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hdcad", description="Double-circular-arc harmonic drive design: "
                                 "conjugate teeth and solids.")
@@ -107,6 +138,17 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print solution.json to stdout, write nothing")
     s.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     s.set_defaults(func=cmd_solve)
+    c = sub.add_parser("check", help="interference of the deformed assembly (every tooth, manifold3d)")
+    c.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    c.add_argument("-n", "--positions", type=int, default=64, help="wave-generator positions (64)")
+    c.add_argument("--span", choices=("pitch", "turn"), default="pitch",
+                   help="positions over one tooth-passing period (default) or half a WG turn")
+    c.add_argument("--w0-coeff", type=float, default=None,
+                   help="off-design: deform the flexspline with this w0_coeff against the CS as designed")
+    c.add_argument("-o", "--output", default="out", help="output folder for check.json / check.png")
+    c.add_argument("--no-plots", action="store_true")
+    c.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    c.set_defaults(func=cmd_check)
     return p
 
 

@@ -49,6 +49,11 @@ _COMMON = {
         "ds_coeff": (0.9, "float", "distance root circle -> neutral line, in modules"),
     },
     "circular_spline": {
+        "profile": ("conjugate", ("conjugate", "involute"), "CS teeth: the synthesized conjugate, "
+                    "or a standard internal involute (baseline)"),
+        "pressure_angle_deg": (20.0, "float", "involute CS only: pressure angle"),
+        "space_width_coeff": (0.0, "float", "involute CS only: tooth-space width on the pitch "
+                              "circle, in modules; 0 = the flexspline tooth's thickness + 0.04"),
         "clearance_coeff": (0.25, "float", "radial clearance of the CS root circle over the FS tip, "
                             "in modules"),
         "tip_clearance_coeff": (-1.0, "float", "radial clearance of the CS tip circle over the FS "

@@ -96,3 +96,36 @@ def plot_envelope(sol, path, step_deg: float = 1.0):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_check(result, path, title=""):
+    """Overlap depth and loaded-flank clearance against tooth angle, and backlash along the mesh."""
+    plt = _pyplot()
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    phi = np.concatenate([p.tooth_phi_deg for p in result.positions])
+    depth = np.concatenate([p.tooth_depth for p in result.positions])
+    clr = np.concatenate([p.clearance for p in result.positions])
+    bl = np.concatenate([p.backlash for p in result.positions])
+    order = np.argsort(phi)
+    phi, depth, clr, bl = phi[order], depth[order], clr[order], bl[order]
+    ok = np.isfinite(clr)
+    ax1.semilogy(phi[ok], np.maximum(clr[ok], 1e-9), ".", ms=2, label="loaded-flank clearance")
+    hit = depth > 0
+    ax1.semilogy(phi[hit], depth[hit], "r.", ms=3, label="overlap depth")
+    from .interference import CONTACT_TOL_MM, DEPTH_TOL_MM
+    ax1.axhline(DEPTH_TOL_MM, color="r", lw=0.8, ls="--", label="interference tolerance")
+    ax1.axhline(CONTACT_TOL_MM, color="g", lw=0.8, ls=":", label="contact tolerance")
+    ax1.set_ylabel("mm")
+    ax1.legend(fontsize=8, loc="upper right")
+    ax1.grid(alpha=0.3)
+    okb = np.isfinite(bl)
+    ax2.plot(phi[okb], bl[okb] * 1000, ".", ms=2)
+    ax2.set_ylabel("circumferential backlash (um)")
+    ax2.set_xlabel("tooth angle phi from the major axis (deg)")
+    ax2.grid(alpha=0.3)
+    verdict = "INTERFERING" if result.interfering else "clear"
+    fig.suptitle(f"{title} {result.mode} check: {verdict}, max overlap depth "
+                 f"{result.max_depth * 1000:.2f} um")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

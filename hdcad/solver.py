@@ -238,11 +238,35 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     if np.isnan(flank.theta_env).any():
         flank.theta_env = _fill_nan(flank.r, flank.theta_env)
 
+    # --- junctions and the final flank ------------------------------------------------------
+    sliver = SLIVER_COEFF * m
+    def label(pc: Piece):
+        if pc.source == "corner":
+            return "tip corner"
+        return f"{pc.zone} {roots.candidates[pc.candidate].label}"
+
+    junctions = [j for j in find_junctions(flank, label)
+                 if j.radius - flank.r[0] > sliver and flank.r[-1] - j.radius > sliver]
+    branch_junctions = [j for j in junctions if ("engagement" in j.upper) != ("engagement" in j.lower)]
+    jump = max((j.jump_deg for j in branch_junctions), default=0.0)
+    half = d["circular_spline.junction_blend_coeff"] * m
+    theta_final = flank.theta_env
+    if half > 0 and junctions:
+        # never wider than a quarter of the shorter branch either side: rounding must not
+        # erase a contact branch
+        runs = [(flank.r[a], flank.r[b]) for a, b in _runs_of_labels(flank.active)]
+        widths = []
+        for j in junctions:
+            below = [b - a for a, b in runs if b <= j.radius + 1e-12]
+            above = [b - a for a, b in runs if a >= j.radius - 1e-12]
+            near = min(below[-1] if below else half * 4, above[0] if above else half * 4)
+            widths.append(min(half, 0.25 * near))
+        theta_final = blend_corners(flank.r, flank.theta_env, [j.radius for j in junctions], widths)
     # --- physical roots: on the boundary, in the band, on a flank segment ------------------
-    env_at = np.interp(r_cs, flank.r, flank.theta_env)
+    # judged against the final flank: contact lost inside a junction blend is no contact
+    env_at = np.interp(r_cs, flank.r, theta_final)
     on_boundary = th_cs >= env_at - CONTACT_TOL_MM / np.maximum(r_cs, 1e-9)
     physical = in_span & band & on_boundary
-    sliver = SLIVER_COEFF * m
     top_land = np.array([c.segment >= n_flank for c in roots.candidates])
     physical[top_land] = False      # the top land only bounds the sweep; not a flank contact
 
@@ -284,20 +308,6 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     union = float(any_contact.sum() * step) if any_contact.any() else 0.0
     tic, tic_range = _teeth_in_contact(any_contact, phi, d.z1)
 
-    # --- junctions and the final flank ------------------------------------------------------
-    def label(pc: Piece):
-        if pc.source == "corner":
-            return "tip corner"
-        return f"{pc.zone} {roots.candidates[pc.candidate].label}"
-
-    junctions = [j for j in find_junctions(flank, label)
-                 if j.radius - flank.r[0] > sliver and flank.r[-1] - j.radius > sliver]
-    branch_junctions = [j for j in junctions if ("engagement" in j.upper) != ("engagement" in j.lower)]
-    jump = max((j.jump_deg for j in branch_junctions), default=0.0)
-    half = d["circular_spline.junction_blend_coeff"] * m
-    theta_final = flank.theta_env
-    if half > 0 and junctions:
-        theta_final = blend_corners(flank.r, flank.theta_env, [j.radius for j in junctions], half)
     outline = _cs_outline(flank.r, theta_final, r_tip_cs, r_root_cs, d.z2, m)
     edges = _edge_contacts(profile, roots, phi, r_c, th_c, flank.r, theta_final, band_lo, band_hi)
     notes = []

@@ -127,15 +127,15 @@ def find_junctions(flank: Flank, label) -> list[Junction]:
     return out
 
 
-def blend_corners(r, theta, centres, half_width):
+def blend_corners(r, theta, centres, half_widths):
     """Replace ``theta(r)`` near each corner radius by a quadratic Bezier in ``(r, theta)``.
 
-    The Bezier runs between the points ``half_width`` either side, with its control point where
+    The Bezier runs between the points ``half_widths[i]`` either side, with its control point where
     the two tangent lines meet, so it is tangent to the curve at both ends (G1).  The result is
     never below the input (the blend only adds tooth-space), which is enforced point-wise.
     """
     theta = theta.copy()
-    for rc in centres:
+    for rc, half_width in zip(centres, half_widths):
         lo, hi = rc - half_width, rc + half_width
         if lo <= r[0] or hi >= r[-1]:
             continue

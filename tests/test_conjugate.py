@@ -95,7 +95,7 @@ def test_default_design_domain_structure():
     assert eng.phi_start_deg < 0.0 < eng.phi_end_deg
     assert eng.phi_end_deg < 15.0
     assert ing.phi_start_deg >= eng.phi_end_deg
-    assert ing.width_deg > eng.width_deg
+    assert ing.phi_end_deg > eng.phi_end_deg + 5.0      # the ingression zone reaches further out
     segs = {(d.zone, d.segment) for d in sol.domains}
     assert ("engagement", "addendum arc") in segs and ("ingression", "addendum arc") in segs
     assert ("engagement", "dedendum arc") in segs

@@ -1,0 +1,249 @@
+"""Interference over the deformed assembly with manifold3d booleans.
+
+2-D fast path (prismatic parts): at each wave-generator position every flexspline tooth is
+deformed as the kinematics say (moved with the neutral line, tilted by the exact theta_uz) and
+intersected with the circular-spline ring as manifold3d ``CrossSection`` polygons.  Per position
+and per tooth: overlap area and an overlap depth (2 area / perimeter of each overlap piece), the
+smallest clearance of the tooth's loaded (right) flank to the CS, and the circumferential
+backlash (rotation about the CS axis until the flank touches, times the pitch radius).
+
+3-D cone-aware path (cup and hat flexsplines): the radial deformation varies linearly along the
+axis from the diaphragm (none) to the open end; the deformed toothed rim is a ruled solid between
+its sections at both tooth faces, intersected with the extruded CS as 3-D manifolds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .outlines import cs_pitch_outline, deformed_teeth, involute_cs_pitch_outline, ring_from_pitch
+
+DEPTH_TOL_MM = 1e-3     # overlap deeper than this is interference
+CONTACT_TOL_MM = 2e-5   # a loaded flank closer than this to the CS is in contact
+FAR_MM = 0.05           # clearances beyond this are reported as infinite (out of mesh)
+
+
+def _m3():
+    import manifold3d
+    return manifold3d
+
+
+def cs_outline_pitch(sol):
+    d = sol.design
+    if d["circular_spline.profile"] == "involute":
+        width = d["circular_spline.space_width_coeff"] or fs_thickness_coeff(sol) + 0.04
+        return involute_cs_pitch_outline(sol, d["circular_spline.pressure_angle_deg"], width)
+    return cs_pitch_outline(sol)
+
+
+def fs_thickness_coeff(sol) -> float:
+    """Flexspline chord tooth thickness on its pitch circle, in modules."""
+    prof = sol.profile
+    s, pts = prof.sample(400)
+    y_pitch = sol.design.pitch_radius - prof.r_m
+    x = np.interp(y_pitch, pts[:, 1], pts[:, 0])
+    return 2 * x / sol.design.module
+
+
+def cs_cross_section(sol, outer_radius: float | None = None):
+    """The CS ring (teeth inside, a circle outside) as a manifold3d CrossSection."""
+    m3 = _m3()
+    inner = ring_from_pitch(cs_outline_pitch(sol), sol.design.z2)
+    r_out = outer_radius or sol.cs_root_radius + 3 * sol.design.module
+    a = np.linspace(0, 2 * math.pi, 256, endpoint=False)
+    outer = r_out * np.stack([np.sin(a), np.cos(a)], axis=1)
+    # contours: outer counter-clockwise (positive), inner clockwise (hole)
+    return m3.CrossSection([_ccw(outer), _ccw(inner)[::-1]], m3.FillRule.EvenOdd)
+
+
+def _ccw(poly):
+    x, y = poly[:, 0], poly[:, 1]
+    area = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    return poly if area > 0 else poly[::-1]
+
+
+@dataclass
+class PositionResult:
+    phi0_deg: float
+    overlap_area: float
+    max_depth: float
+    tooth_overlap: np.ndarray          # per FS tooth, mm^2
+    tooth_depth: np.ndarray
+    clearance: np.ndarray              # loaded (right) flank to CS, per tooth, mm
+    backlash: np.ndarray               # circumferential, right flank, per tooth, mm
+    tooth_phi_deg: np.ndarray          # material angle of each tooth from the major axis
+
+    @property
+    def teeth_in_contact(self) -> int:
+        return int(np.count_nonzero(self.clearance < CONTACT_TOL_MM))
+
+
+@dataclass
+class CheckResult:
+    positions: list[PositionResult]
+    interfering: bool
+    max_depth: float
+    max_overlap_area: float
+    mode: str = "2d"
+    notes: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return {
+            "mode": self.mode,
+            "interfering": self.interfering,
+            "depth_tolerance_mm": DEPTH_TOL_MM,
+            "contact_tolerance_mm": CONTACT_TOL_MM,
+            "max_overlap_depth_mm": self.max_depth,
+            "max_overlap_area_mm2": self.max_overlap_area,
+            "teeth_in_contact": [p.teeth_in_contact for p in self.positions],
+            "positions": [{
+                "phi0_deg": p.phi0_deg,
+                "overlap_area_mm2": p.overlap_area,
+                "max_overlap_depth_mm": p.max_depth,
+                "teeth_in_contact": p.teeth_in_contact,
+                "teeth": [{"tooth": int(i), "phi_deg": round(float(p.tooth_phi_deg[i]), 4),
+                           "overlap_area_mm2": float(p.tooth_overlap[i]),
+                           "overlap_depth_mm": float(p.tooth_depth[i]),
+                           "clearance_mm": _finite(p.clearance[i]),
+                           "backlash_mm": _finite(p.backlash[i])}
+                          for i in range(len(p.clearance))],
+            } for p in self.positions],
+            "notes": self.notes,
+        }
+
+
+def _finite(v):
+    v = float(v)
+    return v if math.isfinite(v) else None
+
+
+class Checker2D:
+    """Reusable 2-D interference checker for one solved design."""
+
+    def __init__(self, sol, kinematics=None):
+        from scipy.spatial import cKDTree
+        self.sol = sol
+        self.kin = kinematics or sol.kinematics
+        self.cs = cs_cross_section(sol)
+        d = sol.design
+        self.z1, self.z2 = d.z1, d.z2
+        pitch = cs_outline_pitch(sol)
+        self.cs_pitch = pitch
+        ring = ring_from_pitch(_densify(pitch, 5e-3), self.z2)
+        self.ring = ring
+        self.tree = cKDTree(ring)
+        # loaded-flank sample of the tooth (right flank, tooth frame) for clearance/backlash
+        prof = sol.profile
+        s = np.linspace(0, prof.length, 600)
+        self.flank = prof.point(s)
+        # CS right flank as a polar graph theta(r) of space 0 (for the backlash)
+        ang = np.arctan2(pitch[:, 0], pitch[:, 1])
+        rad = np.hypot(pitch[:, 0], pitch[:, 1])
+        right = ang >= 0
+        order = np.argsort(rad[right])
+        self.flank_r = rad[right][order]
+        self.flank_theta = ang[right][order]
+        self.r_ref = 0.5 * d.module * d.z1
+
+    def position(self, phi0: float) -> PositionResult:
+        m3 = _m3()
+        teeth = deformed_teeth(self.sol, phi0, self.kin)
+        polys = [_ccw(t) for t in teeth]
+        fs = m3.CrossSection(polys, m3.FillRule.Positive)
+        inter = fs ^ self.cs
+        tooth_area = np.zeros(self.z1)
+        tooth_depth = np.zeros(self.z1)
+        total = inter.area()
+        if total > 0:
+            centres = np.array([np.mean(t, axis=0) for t in teeth])
+            for piece in inter.decompose():
+                area = piece.area()
+                rings = piece.to_polygons()
+                perim = sum(float(np.hypot(*np.diff(np.vstack([r, r[:1]]), axis=0).T).sum()) for r in rings)
+                pts = np.vstack(rings)
+                c = pts.mean(axis=0)
+                k = int(np.argmin(np.hypot(*(centres - c).T)))
+                tooth_area[k] += area
+                tooth_depth[k] = max(tooth_depth[k], 2 * area / max(perim, 1e-300))
+        # loaded flank: clearance to the CS and backlash (one torque direction)
+        phis = phi0 + 2 * math.pi * np.arange(self.z1) / self.z1
+        pose = self.kin.cs_pose(phis)
+        from .conjugate import to_cs
+        fl = to_cs(self.flank[:, None, :], pose)                      # (n, z1, 2)
+        turn = 2 * math.pi * np.arange(self.z1) / self.z2
+        c, s = np.cos(turn), np.sin(turn)
+        x, y = fl[..., 0], fl[..., 1]
+        fl = np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+        clearance = self._distance(fl.reshape(-1, 2)).reshape(fl.shape[:2]).min(axis=0)
+        backlash = self._backlash(fl)
+        deg = np.degrees(np.angle(np.exp(1j * phis)))
+        return PositionResult(math.degrees(phi0), total, float(tooth_depth.max()), tooth_area,
+                              tooth_depth, clearance, backlash, deg)
+
+    def _distance(self, pts):
+        """Exact distance from points to the closed CS polyline: the nearest vertex (KD-tree),
+        then the two segments that meet there."""
+        n = len(self.ring)
+        _, i = self.tree.query(pts, distance_upper_bound=FAR_MM)   # far points: i == n
+        best = np.full(len(pts), np.inf)
+        near = i < n
+        p, i = pts[near], i[near]
+        d = np.full(len(p), np.inf)
+        for j in (i - 1, i):
+            a = self.ring[j % n]
+            b = self.ring[(j + 1) % n]
+            ab = b - a
+            t = np.clip(((p - a) * ab).sum(1) / (ab * ab).sum(1), 0.0, 1.0)
+            d = np.minimum(d, np.hypot(*(p - a - t[:, None] * ab).T))
+        best[near] = d
+        return best
+
+    def _backlash(self, fl):
+        pitch = 2 * math.pi / self.z2
+        r = np.hypot(fl[..., 0], fl[..., 1])
+        th = np.arctan2(fl[..., 0], fl[..., 1])
+        j = np.round(th / pitch)
+        rel = th - j * pitch
+        inside = (r >= self.flank_r[0]) & (r <= self.flank_r[-1])
+        gap = np.where(inside, np.interp(r, self.flank_r, self.flank_theta) - rel, np.inf)
+        return self.r_ref * gap.min(axis=0)
+
+
+def _rot(p, a):
+    c, s = math.cos(a), math.sin(a)
+    return np.stack([p[:, 0] * c + p[:, 1] * s, -p[:, 0] * s + p[:, 1] * c], axis=1)
+
+
+def _densify(path, spacing):
+    from .outlines import resample
+    return resample(path, spacing)
+
+
+def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
+             kinematics=None) -> CheckResult:
+    """Run the 2-D check at ``positions`` wave-generator positions over one tooth-passing period
+    (``span="pitch"``: tooth 0 from 0 to one FS pitch) or a half turn of the wave generator
+    (``span="turn"``: the two-lobe pattern repeats every 180 deg).  ``kinematics`` runs the
+    as-designed parts with another deformation (off-design: e.g. a larger w0)."""
+    ch = Checker2D(sol, kinematics)
+    period = 2 * math.pi / sol.design.z1 if span == "pitch" else math.pi
+    phis = np.arange(positions) * period / positions
+    results = []
+    for phi0 in _progress(phis, progress, "interference"):
+        results.append(ch.position(float(phi0)))
+    depth = max(p.max_depth for p in results)
+    area = max(p.overlap_area for p in results)
+    return CheckResult(results, depth > DEPTH_TOL_MM, depth, area, "2d")
+
+
+def _progress(items, enabled, desc):
+    if not enabled:
+        return items
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        return items
+    return tqdm(items, desc=desc, unit="pos", leave=False)

@@ -1,0 +1,144 @@
+"""Whole-gear outlines as polygons (numpy only): the CAD back ends and the checks build on these.
+
+Frames: the gear axis is the origin, angles clockwise from +y.  The circular spline (CS) is
+drawn in its own frame with tooth space 0 centred on +y; the flexspline (FS), undeformed, with
+tooth 0 centred on +y; deformed, in the CS frame at a wave-generator position given by the
+material angle ``phi0`` of FS tooth 0 from the major axis (``phi0 = 0``: tooth 0 on the major
+axis, centred in CS space 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .conjugate import to_cs
+from .errors import DesignError
+
+
+def rotate(points, angle):
+    """Rotate ``(..., 2)`` points clockwise by ``angle`` about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    x, y = points[..., 0], points[..., 1]
+    return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+
+
+def resample(path, spacing):
+    """Points along a polyline at (at most) ``spacing`` apart, keeping every vertex that bends."""
+    seg = np.hypot(*np.diff(path, axis=0).T)
+    k = np.maximum(1, np.ceil(seg / spacing).astype(int))
+    parts = [path[i] + np.linspace(0, 1, k[i], endpoint=False)[:, None] * (path[i + 1] - path[i])
+             for i in range(len(path) - 1)]
+    return np.vstack(parts + [path[-1:]])
+
+
+def simplify(path, tol):
+    """Drop vertices whose removal moves the polyline by less than ``tol`` (greedy, keeps ends)."""
+    keep = [0]
+    i = 0
+    n = len(path)
+    while i < n - 1:
+        j = i + 2
+        while j < n:
+            a, b = path[i], path[j]
+            ab = b - a
+            seg = path[i + 1:j] - a
+            L = math.hypot(*ab)
+            d = np.abs(seg[:, 0] * ab[1] - seg[:, 1] * ab[0]) / max(L, 1e-300)
+            if d.max() > tol:
+                break
+            j += 1
+        i = j - 1
+        keep.append(i)
+    return path[keep]
+
+
+def cs_pitch_outline(sol, tol: float = 1e-5) -> np.ndarray:
+    """The synthesized CS tooth space over one pitch, simplified to chordal error ``tol`` (mm)."""
+    return simplify(sol.cs_outline, tol)
+
+
+def involute_cs_pitch_outline(sol, pressure_angle_deg: float, space_width_coeff: float,
+                              n: int = 200) -> np.ndarray:
+    """A standard internal involute CS tooth space over one pitch (the baseline to compare with),
+    on the same tip and root circles as the conjugate CS."""
+    d = sol.design
+    z2, m = d.z2, d.module
+    r2 = 0.5 * m * z2
+    alpha = math.radians(pressure_angle_deg)
+    rb = r2 * math.cos(alpha)
+    inv = math.tan(alpha) - alpha
+    r_lo = max(sol.cs_tip_radius, rb * (1 + 1e-12))
+    r = np.linspace(r_lo, sol.cs_root_radius, n)
+    a_r = np.arccos(rb / r)
+    half = space_width_coeff * m / (2 * r2) + inv - (np.tan(a_r) - a_r)   # space half-angle
+    pitch_half = math.pi / z2
+    if half[-1] <= 0 or half[0] >= pitch_half:
+        raise DesignError("circular_spline.space_width_coeff", "the involute tooth space does not fit "
+                          "between the CS tip and root circles")
+    flank = np.stack([r * np.sin(half), r * np.cos(half)], axis=1)      # tip -> root
+    tip = sol.cs_tip_radius * np.stack([np.sin(np.linspace(half[0], pitch_half, 20)),
+                                        np.cos(np.linspace(half[0], pitch_half, 20))], axis=1)
+    root_a = np.linspace(0.0, half[-1], 20)
+    root = sol.cs_root_radius * np.stack([np.sin(root_a), np.cos(root_a)], axis=1)
+    if r_lo > sol.cs_tip_radius:     # radial line from the tip circle to the base circle
+        flank = np.vstack([[sol.cs_tip_radius * math.sin(half[0]),
+                            sol.cs_tip_radius * math.cos(half[0])], flank])
+    right = np.vstack([root, flank[::-1][1:], tip[1:]])
+    left = right[::-1] * np.array([-1.0, 1.0])
+    return np.vstack([left, right[1:]])
+
+
+def ring_from_pitch(pitch_path, z: int) -> np.ndarray:
+    """Closed polygon of ``z`` copies of an open one-pitch path (first point at -pi/z)."""
+    step = 2 * math.pi / z
+    parts = [rotate(pitch_path[:-1], k * step) for k in range(z)]
+    return np.vstack(parts)
+
+
+def flexspline_pitch_path(sol, per_segment: int = 60, offset: float = 0.0) -> np.ndarray:
+    """Undeformed FS outline over one pitch (open path, gear frame); ``offset`` grows the
+    outline outwards along its normal (mm, for print compensation)."""
+    path = sol.profile.tooth_outline(per_segment=per_segment, closed=False)
+    return offset_path(path, offset) if offset else path
+
+
+def offset_path(path, distance):
+    """Offset an open polyline to its left (outwards for the counter-clockwise gear outlines
+    drawn here) by ``distance``, vertex normals from the neighbouring edges."""
+    t = np.gradient(path, axis=0)
+    t /= np.hypot(t[:, 0], t[:, 1])[:, None]
+    normal = np.stack([t[:, 1], -t[:, 0]], axis=1)      # right of travel = outwards (clockwise path)
+    return path + distance * normal
+
+
+def deformed_teeth(sol, phi0: float, kinematics=None, rim_overlap: float = 0.1,
+                   per_segment: int = 40) -> list[np.ndarray]:
+    """Every FS tooth as a closed polygon (tooth and rim down to the neutral line), deformed and
+    placed in the CS frame with tooth 0 at material angle ``phi0`` (rad) from the major axis.
+
+    Tooth ``k`` sits at ``phi_k = phi0 + 2 pi k / z1``; its pose is the CS-frame pose of that
+    angle turned by ``2 pi k / z2`` (the CS has turned with tooth 0).  Root lands are widened by
+    ``rim_overlap`` of a pitch so that neighbouring teeth overlap into one body.
+    """
+    prof = sol.profile
+    kin = kinematics or sol.kinematics
+    z1, z2 = sol.design.z1, sol.design.z2
+    path = prof.tooth_outline(per_segment=per_segment, closed=False)
+    half = math.pi / z1 * (1 + rim_overlap)
+    ends = []
+    for sgn in (-1, 1):
+        a = np.linspace(sgn * math.pi / z1, sgn * half, 4)[1:]
+        ends.append(prof.root_radius * np.stack([np.sin(a), np.cos(a)], axis=1))
+    rim_a = np.linspace(half, -half, 12)
+    rim = prof.r_m * np.stack([np.sin(rim_a), np.cos(rim_a)], axis=1)
+    tooth = np.vstack([ends[0][::-1], path, ends[1], rim]) - np.array([0.0, prof.r_m])
+    k = np.arange(z1)
+    phis = phi0 + 2 * math.pi * k / z1
+    pose = kin.cs_pose(phis)
+    pts = to_cs(tooth[:, None, :], pose)                     # (n_pts, z1, 2)
+    out = []
+    for i in range(z1):
+        out.append(rotate(pts[:, i], 2 * math.pi * i / z2))
+    return out
