@@ -10,13 +10,13 @@ STAMP  := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[plot,test]'
+	$(PY) -m pip install --quiet -e '.[plot,test,cad]'
 	touch $(STAMP)
 
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(VENV)/bin/hdcad solve -o out
+	$(VENV)/bin/hdcad build -o out
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -15,8 +15,13 @@ from . import __version__
 from .errors import DesignError
 
 
-def _load(path):
+def _load(path, template=None):
     from .design import default_design, load_design
+    if template:
+        if path:
+            raise DesignError("", "give either a design file or --template, not both")
+        from .templates import template_path
+        return load_design(template_path(template))
     return load_design(path) if path else default_design()
 
 
@@ -97,7 +102,7 @@ def cmd_solve(args) -> int:
 
 
 def cmd_check(args) -> int:
-    design = _load(args.design)
+    design = _load(args.design, args.template)
     from .solver import build_kinematics, solve
     from .interference import check_2d
     from .errors import DesignError as _DE
@@ -127,6 +132,36 @@ def cmd_check(args) -> int:
     return 1 if result.interfering else 0
 
 
+def cmd_build(args) -> int:
+    design = _load(args.design, args.template)
+    from .export import build, parse_formats
+    formats = parse_formats(args.format)
+    from .solver import solve
+    import time
+    t0 = time.perf_counter()
+    sol = solve(design)
+    from .dimensions import part_geometry
+    part_geometry(sol)                        # bad dimensions fail here, before any file
+    from .atomic import OutputSet
+    with OutputSet(args.output) as out:
+        write_solution(sol, out, plots=not args.no_plots)
+        times = build(sol, out, formats)
+    print(summary_table(sol))
+    print("build: " + ", ".join(f"{k} {v:.2f} s" for k, v in times.items())
+          + f", total {time.perf_counter() - t0:.2f} s")
+    print("wrote:")
+    for p in out.written:
+        print(f"  {p}  ({p.stat().st_size / 1024:.0f} KiB)")
+    return 0
+
+
+def cmd_templates(args) -> int:
+    from .templates import list_templates
+    for name, line in list_templates():
+        print(f"{name:<28} {line}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hdcad", description="Double-circular-arc harmonic drive design: "
                                 "conjugate teeth and solids.")
@@ -140,6 +175,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=cmd_solve)
     c = sub.add_parser("check", help="interference of the deformed assembly (every tooth, manifold3d)")
     c.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    c.add_argument("--template", help="check a template by name (see: hdcad templates)")
     c.add_argument("-n", "--positions", type=int, default=64, help="wave-generator positions (64)")
     c.add_argument("--span", choices=("pitch", "turn"), default="pitch",
                    help="positions over one tooth-passing period (default) or half a WG turn")
@@ -149,6 +185,15 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--no-plots", action="store_true")
     c.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     c.set_defaults(func=cmd_check)
+    b = sub.add_parser("build", help="solids: STEP, STL/3MF, DXF of every part and the assembly")
+    b.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    b.add_argument("--template", help="build a template by name (see: hdcad templates)")
+    b.add_argument("-o", "--output", default="out", help="output folder (default: out)")
+    b.add_argument("--format", default="step,stl,3mf,dxf", help="comma separated: step,stl,3mf,dxf")
+    b.add_argument("--no-plots", action="store_true", help="skip the solver's PNG plots")
+    b.set_defaults(func=cmd_build)
+    t = sub.add_parser("templates", help="list the design templates")
+    t.set_defaults(func=cmd_templates)
     return p
 
 
@@ -159,6 +204,10 @@ def main(argv=None) -> int:
         return args.func(args)
     except DesignError as exc:
         print(f"hdcad: error: {exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:
+        print(f"hdcad: error: {exc.name or exc} is not installed; install the CAD extras: "
+              "pip install -e '.[cad]'", file=sys.stderr)
         return 2
     except (NotADirectoryError, PermissionError) as exc:
         print(f"hdcad: error: {exc}", file=sys.stderr)

@@ -42,11 +42,30 @@ _COMMON = {
         "w0_coeff": (1.0, "float", "max radial deformation w0 = w0_coeff * m * (z2 - z1) / 2"),
         "model": ("precise", MODELS, "kinematic model (theory.md section 1)"),
         "roller_angle_deg": (30.0, "float", "four-roller only: roller angle from the major axis"),
-        "bearing_thickness": (0.0, "float", "elliptical-cam only: radial thickness of the flexible "
-                              "bearing (mm); 0 = 0.1 x pitch diameter"),
+        "bearing_thickness": (0.0, "float", "radial thickness of the flexible bearing between cam "
+                              "and flexspline (mm); 0 = 0.1 x pitch diameter"),
+        "bore_diameter": (0.0, "float", "input shaft bore, mm; 0 = 0.2 x pitch diameter"),
+        "bore_flat": (0.0, "float", "D-shaft flat depth, mm (0 = keyway instead)"),
+        "keyway_width": (0.0, "float", "keyway width, mm; 0 = a quarter of the bore"),
+        "keyway_depth": (0.0, "float", "keyway depth into the hub, mm; 0 = an eighth of the bore"),
+        "roller_diameter": (0.0, "float", "roller types: roller diameter, mm; 0 = 0.25 x pitch "
+                            "diameter"),
     },
     "flexspline": {
         "ds_coeff": (0.9, "float", "distance root circle -> neutral line, in modules"),
+        "style": ("cup", ("ring", "cup", "hat"), "body: toothed ring (printable prototype), cup "
+                  "(diaphragm and boss) or hat (outward flange)"),
+        "face_width": (0.0, "float", "tooth face width, mm; 0 = 0.15 x pitch diameter"),
+        "length": (0.0, "float", "cup/hat: axial length from the diaphragm/flange to the open end, "
+                   "mm; 0 = 0.8 x pitch diameter"),
+        "wall_thickness": (0.0, "float", "cup/hat wall, mm; 0 = 0.6 x the rim under the teeth"),
+        "diaphragm_thickness": (0.0, "float", "cup/hat bottom, mm; 0 = 1.5 x the wall"),
+        "boss_diameter": (0.0, "float", "cup: boss outer diameter, mm; 0 = 0.35 x pitch diameter"),
+        "bore_diameter": (0.0, "float", "cup: boss bore, mm; 0 = 0.15 x pitch diameter"),
+        "flange_diameter": (0.0, "float", "hat: flange outer diameter, mm; 0 = 1.35 x pitch diameter"),
+        "flange_bolt_count": (8, "int", "hat: bolt holes in the flange"),
+        "flange_bolt_diameter": (0.0, "float", "hat: flange bolt hole diameter, mm; 0 = 0.04 x "
+                                 "pitch diameter"),
     },
     "circular_spline": {
         "profile": ("conjugate", ("conjugate", "involute"), "CS teeth: the synthesized conjugate, "
@@ -58,8 +77,26 @@ _COMMON = {
                             "in modules"),
         "tip_clearance_coeff": (-1.0, "float", "radial clearance of the CS tip circle over the FS "
                                 "root, in modules; negative = same as clearance_coeff"),
+        "outer_diameter": (0.0, "float", "CS outer diameter, mm; 0 = root diameter + 0.25 x pitch "
+                           "diameter"),
+        "face_width": (0.0, "float", "CS face width, mm; 0 = the flexspline's tooth face width"),
+        "bolt_count": (8, "int", "axial bolt holes on the bolt circle (0 = none)"),
+        "bolt_diameter": (0.0, "float", "bolt hole diameter, mm; 0 = 0.04 x pitch diameter"),
+        "bolt_circle_diameter": (0.0, "float", "mm; 0 = midway between root circle and outer "
+                                 "diameter"),
+        "chamfer": (0.0, "float", "chamfer on the outer circular edges, mm"),
         "junction_blend_coeff": (0.05, "float", "half width (radial, in modules) of the blend that "
                                  "rounds each junction between conjugate branches; 0 = none"),
+    },
+    "print": {
+        "xy_compensation": (0.0, "float", "printed parts (STL/3MF): every toothed outline moves "
+                            "into its own material by this much, mm (0.05..0.15 for FDM)"),
+        "tip_clearance": (0.0, "float", "printed parts: extra radial trim of every tooth tip, mm "
+                          "(about 0.1 for FDM, 0.05 for resin)"),
+    },
+    "export": {
+        "chordal_tolerance": (0.005, "float", "STL/3MF: largest distance of a facet from the true "
+                              "surface, mm"),
     },
     "solver": {
         "phi_step_deg": (0.01, "float", "step of the meshing sweep over phi in [-90, 90] deg"),

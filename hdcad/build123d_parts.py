@@ -1,0 +1,213 @@
+"""build123d solids: circular spline, flexspline (ring, cup, hat), wave generator, assembly.
+
+Teeth are made as one spline per smooth piece of one pitch (split at the tooth's corners), the
+pitch rotated into place, never one huge polygon.  Every part is available as a plain function
+(``circular_spline(design)``) and as a build123d part class in the style of bd_warehouse
+(``CircularSpline(design)``) that can be placed, combined and exported like any build123d Part.
+
+Axial layout and all dimensions: :mod:`hdcad.dimensions`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import build123d as bd
+import numpy as np
+
+from .dimensions import PartGeometry, part_geometry
+
+COLOURS = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.62),
+           "wave generator": (0.20, 0.45, 0.75), "bearing": (0.75, 0.75, 0.70),
+           "rollers": (0.30, 0.30, 0.35)}
+
+
+def split_at_corners(path, corner_deg: float = 5.0):
+    """Split an open polyline where it turns by more than ``corner_deg`` between segments."""
+    d = np.diff(path, axis=0)
+    a = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.degrees(np.abs(np.angle(np.exp(1j * np.diff(a)))))
+    cut = np.flatnonzero(turn > corner_deg) + 1
+    starts = np.concatenate([[0], cut])
+    ends = np.concatenate([cut, [len(path) - 1]])
+    return [path[i:j + 1] for i, j in zip(starts, ends) if j > i]
+
+
+def _edges(path, z=0.0):
+    out = []
+    for piece in split_at_corners(path):
+        pts = [bd.Vector(float(x), float(y), z) for x, y in piece]
+        out.append(bd.Edge.make_line(*pts) if len(pts) == 2 else bd.Edge.make_spline(pts))
+    return out
+
+
+def toothed_wire(pitch_path, teeth: int) -> bd.Wire:
+    """Closed wire of ``teeth`` copies of a one-pitch path (angles clockwise from +y)."""
+    one = _edges(pitch_path)
+    edges = [e.rotate(bd.Axis.Z, -360.0 * k / teeth) for k in range(teeth) for e in one]
+    return bd.Wire(edges)
+
+
+def smooth_wire(closed_points) -> bd.Wire:
+    """Periodic spline through a closed polygon (cam and bearing curves)."""
+    pts = [bd.Vector(float(x), float(y), 0.0) for x, y in closed_points]
+    return bd.Wire([bd.Edge.make_spline(pts, periodic=True)])
+
+
+def _circle(r):
+    return bd.Wire.make_circle(r)
+
+
+def _prism(face: bd.Face, z0: float, height: float) -> bd.Solid:
+    return bd.Solid.extrude(face.moved(bd.Location((0, 0, z0))), bd.Vector(0, 0, height))
+
+
+def _hole_wires(bolts):
+    """Bolt holes as circle wires (cut in 2-D before extruding: one face, no 3-D booleans)."""
+    if bolts is None:
+        return []
+    return [bd.Wire.make_circle(0.5 * bolts.diameter, bd.Plane((float(x), float(y), 0.0)))
+            for x, y in bolts.centres(phase=math.pi / max(bolts.count, 1))]
+
+
+def _holes(solid, bolts, z0, height):
+    """Bolt holes through a body that is not a prism: all cylinders in one boolean."""
+    if bolts is None:
+        return solid
+    cyls = [bd.Solid.make_cylinder(0.5 * bolts.diameter, height + 2,
+                                   bd.Plane((float(x), float(y), z0 - 1)))
+            for x, y in bolts.centres(phase=math.pi / max(bolts.count, 1))]
+    return solid - bd.Compound(cyls)
+
+
+def _bore(solid, g: PartGeometry, z0, height):
+    r = g.wg_bore_radius
+    cutter = bd.Solid.make_cylinder(r, height + 2, bd.Plane((0, 0, z0 - 1)))
+    if g.bore_flat > 0:
+        keep = bd.Solid.make_box(4 * r, 2 * r - g.bore_flat + r, height + 4,
+                                 bd.Plane((-2 * r, -2 * r, z0 - 2)))
+        cutter = cutter & keep
+    elif g.keyway_width > 0:
+        key = bd.Solid.make_box(g.keyway_width, r + g.keyway_depth, height + 2,
+                                bd.Plane((-0.5 * g.keyway_width, 0, z0 - 1)))
+        cutter = cutter + key
+    return solid - cutter
+
+
+def _single(shape) -> bd.Solid:
+    """The one solid of a boolean result (a fuse of touching bodies gives one)."""
+    solids = shape.solids() if hasattr(shape, "solids") else [shape]
+    if len(solids) != 1:
+        raise RuntimeError(f"expected one solid, the boolean gave {len(solids)}")
+    return solids[0]
+
+
+# ---------------------------------------------------------------------------------------------
+def circular_spline_solid(g: PartGeometry) -> bd.Solid:
+    face = bd.Face(_circle(g.cs_outer_radius),
+                   [toothed_wire(g.cs_pitch_path, g.z2)] + _hole_wires(g.cs_bolts))
+    z0, z1 = g.cs_z
+    solid = _prism(face, z0, z1 - z0)
+    if g.cs_chamfer > 0:
+        outer = [e for e in solid.edges() if e.geom_type == bd.GeomType.CIRCLE
+                 and abs(e.radius - g.cs_outer_radius) < 1e-6]
+        solid = solid.chamfer(g.cs_chamfer, None, outer)
+    return solid
+
+
+def flexspline_solid(g: PartGeometry) -> bd.Solid:
+    z0, z1 = g.teeth_z
+    rim = _prism(bd.Face(toothed_wire(g.fs_pitch_path, g.z1), [_circle(g.fs_inner_radius)]),
+                 z0, z1 - z0)
+    section = g.fs_body_section()
+    if section is None:
+        return rim
+    pts = [bd.Vector(float(r), 0.0, float(z)) for r, z in section]
+    prof = bd.Face(bd.Wire.make_polygon(pts, close=True))
+    body = bd.Solid.revolve(prof, 360, bd.Axis.Z)
+    # the bodies share the annulus at the tooth end: a glued fuse is exact there and faster
+    solid = _single(body.fuse(rim, glue=True))
+    if g.fs_style == "hat":
+        solid = _holes(solid, g.flange_bolts, 0.0, g.flange_thickness)
+    return solid
+
+
+def wave_generator_solids(g: PartGeometry) -> dict[str, bd.Solid]:
+    """``{"wave generator": cam or hub, "bearing": ring, "rollers": ...}`` for the WG type."""
+    z0, z1 = g.cs_z
+    h = z1 - z0
+    out = {}
+    if g.cam_profile is not None:
+        cam = _prism(bd.Face(smooth_wire(g.cam_profile)), z0, h)
+        out["wave generator"] = _bore(cam, g, z0, h)
+        out["bearing"] = _prism(bd.Face(smooth_wire(g.bearing_outer), [smooth_wire(g.cam_profile)]), z0, h)
+    else:
+        hub = bd.Solid.make_cylinder(g.hub_radius, h, bd.Plane((0, 0, z0)))
+        out["wave generator"] = _bore(hub, g, z0, h)
+        rollers = [bd.Solid.make_cylinder(g.roller_radius, h, bd.Plane((float(x), float(y), z0)))
+                   for x, y in g.roller_centres]
+        out["rollers"] = bd.Compound(rollers)
+    return out
+
+
+def parts(sol, geometry: PartGeometry | None = None) -> dict[str, bd.Shape]:
+    """All solids of a solved design, labelled and coloured: flexspline, circular spline,
+    wave generator (and bearing or rollers)."""
+    g = geometry or part_geometry(sol)
+    out = {"flexspline": flexspline_solid(g), "circular spline": circular_spline_solid(g)}
+    out.update(wave_generator_solids(g))
+    for name, shape in out.items():
+        shape.label = name
+        shape.color = bd.Color(*COLOURS[name])
+    return out
+
+
+def assembly(shapes: dict[str, bd.Shape]) -> bd.Compound:
+    """A labelled, coloured compound of the parts (named parts in STEP)."""
+    return bd.Compound(label="harmonic drive", children=list(shapes.values()))
+
+
+# --- part classes, bd_warehouse style ----------------------------------------------------------
+class _HDPart(bd.BasePartObject):
+    _which = ""
+
+    def __init__(self, design, rotation=(0, 0, 0), align=None, mode=bd.Mode.ADD):
+        """``design``: a :class:`hdcad.Design` (or a solved :class:`hdcad.Solution`)."""
+        from .solver import Solution, solve
+        sol = design if isinstance(design, Solution) else solve(design)
+        g = part_geometry(sol)
+        solid = {"flexspline": flexspline_solid, "circular spline": circular_spline_solid}.get(
+            self._which, lambda gg: wave_generator_solids(gg)["wave generator"])(g)
+        self.solution, self.geometry = sol, g
+        super().__init__(part=solid, rotation=rotation, align=align, mode=mode)
+
+
+class CircularSpline(_HDPart):
+    """Circular spline with the synthesized conjugate teeth: ring, bolt holes, optional chamfer.
+
+    Parameters: ``design`` (:class:`hdcad.Design` or solution); dimensions in its
+    ``[circular_spline]`` table (outer_diameter, face_width, bolt_count, bolt_diameter,
+    bolt_circle_diameter, chamfer)."""
+    _which = "circular spline"
+
+
+class Flexspline(_HDPart):
+    """Flexspline with double-circular-arc teeth; ``[flexspline] style`` ring, cup or hat."""
+    _which = "flexspline"
+
+
+class WaveGenerator(_HDPart):
+    """Wave generator cam (cam types) or roller hub (roller types) with its bore."""
+    _which = "wave generator"
+
+
+def circular_spline(design) -> bd.Solid:
+    return CircularSpline(design).solid()
+
+
+def flexspline(design) -> bd.Solid:
+    return Flexspline(design).solid()
+
+
+def wave_generator(design) -> bd.Solid:
+    return WaveGenerator(design).solid()

@@ -1,0 +1,93 @@
+"""``hdcad build``: STEP (B-rep, for machining), STL/3MF (meshes, for printing), DXF (outlines,
+for wire EDM and laser cutting), and the solver outputs, all written atomically."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+FORMATS = ("step", "stl", "3mf", "dxf")
+FILE_NAMES = {"flexspline": "flexspline", "circular spline": "circular_spline",
+              "wave generator": "wave_generator", "bearing": "bearing", "rollers": "rollers"}
+
+
+def parse_formats(text: str) -> list[str]:
+    from .errors import DesignError
+    fmts = [f.strip().lower() for f in text.split(",") if f.strip()]
+    bad = [f for f in fmts if f not in FORMATS]
+    if bad or not fmts:
+        raise DesignError("", f"--format {text!r}: choose from {', '.join(FORMATS)} (comma separated)")
+    return fmts
+
+
+def write_dxf(g, sol, path):
+    """Toothed outlines (FS, CS, cam) and one tooth profile of each gear, on named layers."""
+    import ezdxf
+    doc = ezdxf.new("R2010", setup=True)
+    doc.units = ezdxf.units.MM
+    msp = doc.modelspace()
+    layers = {"FLEXSPLINE": 1, "CIRCULAR_SPLINE": 5, "WAVE_GENERATOR": 3, "PROFILES": 2}
+    for name, colour in layers.items():
+        doc.layers.add(name, color=colour)
+
+    def poly(points, layer, closed=True):
+        msp.add_lwpolyline([(float(x), float(y)) for x, y in points], close=closed,
+                           dxfattribs={"layer": layer})
+
+    poly(g.fs_outer, "FLEXSPLINE")
+    poly(_circle(g.fs_inner_radius), "FLEXSPLINE")
+    poly(g.cs_inner, "CIRCULAR_SPLINE")
+    poly(_circle(g.cs_outer_radius), "CIRCULAR_SPLINE")
+    if g.cam_profile is not None:
+        poly(g.cam_profile, "WAVE_GENERATOR")
+    # the tooth profiles themselves, offset beside the gears
+    shift = np.array([0.0, g.cs_outer_radius * 1.3])
+    poly(sol.flexspline_tooth_xy() - np.array([0.0, sol.profile.r_m]) + shift, "PROFILES")
+    poly(sol.cs_outline - np.array([0.0, sol.cs_root_radius]) + shift + np.array([3.0, 0.0]),
+         "PROFILES", closed=False)
+    doc.saveas(str(path))
+
+
+def _circle(r, n=720):
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
+
+
+def build(sol, out, formats, log=print) -> dict:
+    """Write the requested formats of every part (and the assembly) into the OutputSet ``out``.
+    Returns timings per step (s)."""
+    from .dimensions import part_geometry
+    d = sol.design
+    g = part_geometry(sol)
+    times = {}
+    if "step" in formats:
+        import build123d as bd
+        from .build123d_parts import assembly, parts
+        t = time.perf_counter()
+        shapes = parts(sol, g)
+        times["solids"] = time.perf_counter() - t
+        for name, shape in shapes.items():
+            if not shape.is_valid:
+                raise RuntimeError(f"the {name} solid is not valid")
+        t = time.perf_counter()
+        for name, shape in shapes.items():
+            bd.export_step(shape, str(out.path(f"{FILE_NAMES[name]}.step")))
+        bd.export_step(assembly(shapes), str(out.path("assembly.step")))
+        times["step"] = time.perf_counter() - t
+    if "stl" in formats or "3mf" in formats:
+        from .mesh import meshes, write_3mf, write_stl
+        t = time.perf_counter()
+        ms = meshes(g, d["export.chordal_tolerance"], d["print.xy_compensation"],
+                    d["print.tip_clearance"])
+        for name, mesh in ms.items():
+            if "stl" in formats:
+                write_stl(mesh, out.path(f"{FILE_NAMES[name]}.stl"))
+            if "3mf" in formats:
+                write_3mf(mesh, out.path(f"{FILE_NAMES[name]}.3mf"))
+        times["mesh"] = time.perf_counter() - t
+    if "dxf" in formats:
+        t = time.perf_counter()
+        write_dxf(g, sol, out.path("outlines.dxf"))
+        times["dxf"] = time.perf_counter() - t
+    return times

@@ -1,0 +1,131 @@
+"""Watertight meshes of the parts with manifold3d (STL/3MF for printing), from the same 2-D
+sections as the B-rep solids: toothed rings are CrossSections extruded, cup/hat bodies
+revolved, everything combined with manifold booleans.  Fast (no B-spline tessellation) and
+watertight by construction.
+
+Printing compensation (``[print]``): every toothed outline moves into its own material by
+``xy_compensation`` and every tooth tip is trimmed radially by ``tip_clearance``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .dimensions import PartGeometry
+from .outlines import ring_from_pitch
+
+
+def _m3():
+    import manifold3d
+    return manifold3d
+
+
+def _ccw(p):
+    x, y = p[:, 0], p[:, 1]
+    return p if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) > 0 else p[::-1]
+
+
+def _circle(r, tol):
+    n = max(64, int(math.ceil(math.pi / math.acos(max(-1.0, 1 - tol / r)))))
+    a = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
+
+
+def _cs(polys):
+    m3 = _m3()
+    return m3.CrossSection([_ccw(np.asarray(p, float)) for p in polys], m3.FillRule.Positive)
+
+
+def _extrude(section, z0, h):
+    return section.extrude(h).translate((0.0, 0.0, z0))
+
+
+def _holes2d(bolts, tol):
+    if bolts is None:
+        return None
+    pts = bolts.centres(phase=math.pi / max(bolts.count, 1))
+    m3 = _m3()
+    circles = [_cs([_circle(0.5 * bolts.diameter, tol) + p]) for p in pts]
+    return m3.CrossSection.batch_boolean(circles, m3.OpType.Add)
+
+
+def circular_spline_mesh(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0):
+    inner = _cs([ring_from_pitch(g.cs_pitch_path, g.z2)])
+    if xy_comp:
+        inner = inner.offset(xy_comp, _m3().JoinType.Round, 2.0, 16)   # space grows
+    if tip_clear:
+        inner = inner + _cs([_circle(g.cs_tip_radius + tip_clear, tol)])
+    ring = _cs([_circle(g.cs_outer_radius, tol)]) - inner
+    holes = _holes2d(g.cs_bolts, tol)
+    if holes is not None:
+        ring = ring - holes
+    z0, z1 = g.cs_z
+    return _extrude(ring, z0, z1 - z0)
+
+
+def flexspline_mesh(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0):
+    m3 = _m3()
+    outer = _cs([ring_from_pitch(g.fs_pitch_path, g.z1)])
+    if xy_comp:
+        outer = outer.offset(-xy_comp, m3.JoinType.Round, 2.0, 16)     # teeth shrink
+    if tip_clear:
+        outer = outer ^ _cs([_circle(g.fs_tip_radius - tip_clear, tol)])
+    rim = outer - _cs([_circle(g.fs_inner_radius, tol)])
+    z0, z1 = g.teeth_z
+    solid = _extrude(rim, z0, z1 - z0)
+    section = g.fs_body_section()
+    if section is not None:
+        n = max(64, int(math.ceil(math.pi / math.acos(1 - tol / g.fs_inner_radius))))
+        body = _cs([section]).revolve(n, 360.0)
+        solid = solid + body
+        if g.fs_style == "hat" and g.flange_bolts is not None:
+            holes = _holes2d(g.flange_bolts, tol)
+            solid = solid - _extrude(holes, -1.0, g.flange_thickness + 2.0)
+    return solid
+
+
+def wave_generator_meshes(g: PartGeometry, tol=0.005) -> dict:
+    m3 = _m3()
+    z0, z1 = g.cs_z
+    h = z1 - z0
+    r = g.wg_bore_radius
+    bore = _cs([_circle(r, tol)])
+    if g.bore_flat > 0:
+        bore = bore ^ m3.CrossSection.square((4 * r, 3 * r - g.bore_flat)).translate((-2 * r, -2 * r))
+    elif g.keyway_width > 0:
+        bore = bore + m3.CrossSection.square((g.keyway_width, r + g.keyway_depth)).translate(
+            (-0.5 * g.keyway_width, 0.0))
+    out = {}
+    if g.cam_profile is not None:
+        cam = _cs([g.cam_profile])
+        out["wave generator"] = _extrude(cam - bore, z0, h)
+        out["bearing"] = _extrude(_cs([g.bearing_outer]) - cam, z0, h)
+    else:
+        out["wave generator"] = _extrude(_cs([_circle(g.hub_radius, tol)]) - bore, z0, h)
+        rollers = [_cs([_circle(g.roller_radius, tol) + c]) for c in g.roller_centres]
+        out["rollers"] = _extrude(m3.CrossSection.batch_boolean(rollers, m3.OpType.Add), z0, h)
+    return out
+
+
+def meshes(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0) -> dict:
+    out = {"flexspline": flexspline_mesh(g, tol, xy_comp, tip_clear),
+           "circular spline": circular_spline_mesh(g, tol, xy_comp, tip_clear)}
+    out.update(wave_generator_meshes(g, tol))
+    return out
+
+
+def to_trimesh(manifold):
+    import trimesh
+    mesh = manifold.to_mesh()
+    return trimesh.Trimesh(np.asarray(mesh.vert_properties)[:, :3], np.asarray(mesh.tri_verts),
+                           process=False)
+
+
+def write_stl(manifold, path):
+    to_trimesh(manifold).export(str(path), file_type="stl")
+
+
+def write_3mf(manifold, path):
+    to_trimesh(manifold).export(str(path), file_type="3mf")
