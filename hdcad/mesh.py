@@ -117,8 +117,10 @@ def meshes(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0) -> dict:
 
 
 def to_trimesh(manifold):
+    """trimesh of a manifold, with near-degenerate slivers (from booleans on shared faces)
+    collapsed first: written as float32 STL they would otherwise merge into non-manifold edges."""
     import trimesh
-    mesh = manifold.to_mesh()
+    mesh = manifold.simplify(1e-6).to_mesh()
     return trimesh.Trimesh(np.asarray(mesh.vert_properties)[:, :3], np.asarray(mesh.tri_verts),
                            process=False)
 
