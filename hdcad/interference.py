@@ -22,7 +22,7 @@ import numpy as np
 from .outlines import cs_pitch_outline, deformed_teeth, involute_cs_pitch_outline, ring_from_pitch
 
 DEPTH_TOL_MM = 1e-3     # overlap deeper than this is interference
-CONTACT_TOL_MM = 2e-5   # a loaded flank closer than this to the CS is in contact
+CONTACT_TOL_COEFF = 4e-5   # a loaded flank closer than this (x module) to the CS is in contact
 FAR_MM = 0.05           # clearances beyond this are reported as infinite (out of mesh)
 
 
@@ -36,7 +36,7 @@ def cs_outline_pitch(sol):
     if d["circular_spline.profile"] == "involute":
         width = d["circular_spline.space_width_coeff"] or fs_thickness_coeff(sol) + 0.04
         return involute_cs_pitch_outline(sol, d["circular_spline.pressure_angle_deg"], width)
-    return cs_pitch_outline(sol)
+    return cs_pitch_outline(sol, 2e-5 * d.module)
 
 
 def fs_thickness_coeff(sol) -> float:
@@ -75,10 +75,11 @@ class PositionResult:
     clearance: np.ndarray              # loaded (right) flank to CS, per tooth, mm
     backlash: np.ndarray               # circumferential, right flank, per tooth, mm
     tooth_phi_deg: np.ndarray          # material angle of each tooth from the major axis
+    contact_tol: float = 2e-5
 
     @property
     def teeth_in_contact(self) -> int:
-        return int(np.count_nonzero(self.clearance < CONTACT_TOL_MM))
+        return int(np.count_nonzero(self.clearance < self.contact_tol))
 
 
 @dataclass
@@ -95,7 +96,7 @@ class CheckResult:
             "mode": self.mode,
             "interfering": self.interfering,
             "depth_tolerance_mm": DEPTH_TOL_MM,
-            "contact_tolerance_mm": CONTACT_TOL_MM,
+            "contact_tolerance_mm": self.positions[0].contact_tol if self.positions else None,
             "max_overlap_depth_mm": self.max_depth,
             "max_overlap_area_mm2": self.max_overlap_area,
             "teeth_in_contact": [p.teeth_in_contact for p in self.positions],
@@ -181,7 +182,8 @@ class Checker2D:
         backlash = self._backlash(fl)
         deg = np.degrees(np.angle(np.exp(1j * phis)))
         return PositionResult(math.degrees(phi0), total, float(tooth_depth.max()), tooth_area,
-                              tooth_depth, clearance, backlash, deg)
+                              tooth_depth, clearance, backlash, deg,
+                              CONTACT_TOL_COEFF * self.sol.design.module)
 
     def _distance(self, pts):
         """Exact distance from points to the closed CS polyline: the nearest vertex (KD-tree),

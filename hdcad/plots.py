@@ -112,9 +112,9 @@ def plot_check(result, path, title=""):
     ax1.semilogy(phi[ok], np.maximum(clr[ok], 1e-9), ".", ms=2, label="loaded-flank clearance")
     hit = depth > 0
     ax1.semilogy(phi[hit], depth[hit], "r.", ms=3, label="overlap depth")
-    from .interference import CONTACT_TOL_MM, DEPTH_TOL_MM
+    from .interference import DEPTH_TOL_MM
     ax1.axhline(DEPTH_TOL_MM, color="r", lw=0.8, ls="--", label="interference tolerance")
-    ax1.axhline(CONTACT_TOL_MM, color="g", lw=0.8, ls=":", label="contact tolerance")
+    ax1.axhline(result.positions[0].contact_tol, color="g", lw=0.8, ls=":", label="contact tolerance")
     ax1.set_ylabel("mm")
     ax1.legend(fontsize=8, loc="upper right")
     ax1.grid(alpha=0.3)
