@@ -113,11 +113,18 @@ def cmd_check(args) -> int:
     if args.w0_coeff is not None:
         kin = build_kinematics(design.with_values({"wave_generator.w0_coeff": args.w0_coeff}))
     result = check_2d(sol, args.positions, args.span, progress=not args.quiet, kinematics=kin)
+    three = None
+    if args.three_d:
+        from .interference import check_3d
+        three = check_3d(sol, args.positions, args.span, args.slices, progress=not args.quiet,
+                         w0_coeff=args.w0_coeff)
     from .atomic import OutputSet
     with OutputSet(args.output) as out:
         data = result.to_dict()
         data["off_design_w0_coeff"] = args.w0_coeff
         data["solver_teeth_in_contact"] = sol.teeth_in_contact
+        if three is not None:
+            data["three_d"] = three
         out.path("check.json").write_text(json.dumps(_clean(data), indent=1) + "\n")
         if not args.no_plots:
             from .plots import plot_check
@@ -128,8 +135,16 @@ def cmd_check(args) -> int:
           f"{result.max_depth * 1000:.3f} um, max overlap area {result.max_overlap_area:.3g} mm^2")
     print(f"teeth in contact (loaded flank): {min(tic)} to {max(tic)} "
           f"(solver: {sol.teeth_in_contact:.2f})")
+    if three is not None:
+        ends = ", ".join(f"z = {z:.2f} mm: {dep * 1000:.3f} um" for z, dep in
+                         three["max_depth_at_face_ends_mm"].items())
+        print(f"3-D cone-aware ({three['slices']} slices, deformation x "
+              f"{three['deformation_scale'][0]:.3f} .. {three['deformation_scale'][-1]:.3f} along the "
+              f"face): {'INTERFERENCE' if three['interfering'] else 'clear'}; max overlap volume "
+              f"{three['max_overlap_volume_mm3']:.4g} mm^3; depth at the face ends {ends}")
     print("wrote: " + ", ".join(str(p) for p in out.written))
-    return 1 if result.interfering else 0
+    bad = result.interfering or (three is not None and three["interfering"])
+    return 1 if bad else 0
 
 
 def cmd_build(args) -> int:
@@ -181,6 +196,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="positions over one tooth-passing period (default) or half a WG turn")
     c.add_argument("--w0-coeff", type=float, default=None,
                    help="off-design: deform the flexspline with this w0_coeff against the CS as designed")
+    c.add_argument("--3d", dest="three_d", action="store_true",
+                   help="also the cone-aware 3-D check (cup/hat: deformation varies along the face)")
+    c.add_argument("--slices", type=int, default=4, help="3-D: axial slices of the rim (4)")
     c.add_argument("-o", "--output", default="out", help="output folder for check.json / check.png")
     c.add_argument("--no-plots", action="store_true")
     c.add_argument("-q", "--quiet", action="store_true", help="no progress bar")

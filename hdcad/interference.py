@@ -249,3 +249,124 @@ def _progress(items, enabled, desc):
     except ImportError:  # pragma: no cover
         return items
     return tqdm(items, desc=desc, unit="pos", leave=False)
+
+
+# ---------------------------------------------------------------------------------------------
+# 3-D, cone-aware
+# ---------------------------------------------------------------------------------------------
+def cone_levels(sol, slices: int):
+    """Axial levels of the toothed rim and the deformation scale at each (w / w0).
+
+    Cup and hat flexsplines cone: the radial deformation grows linearly with the distance from
+    the diaphragm/flange (z = 0).  The design's w0 holds in the middle of the tooth face (the
+    section the solver and the 2-D check see).  A ring flexspline does not cone."""
+    from .dimensions import part_geometry
+    g = part_geometry(sol)
+    z0, z1 = g.teeth_z
+    levels = np.linspace(z0, z1, slices + 1)
+    if g.fs_style == "ring":
+        return g, levels, np.ones_like(levels)
+    z_ref = 0.5 * (z0 + z1)
+    return g, levels, levels / z_ref
+
+
+class Checker3D:
+    """Deformed toothed rim (warped per axial level) against the extruded CS, in 3-D."""
+
+    def __init__(self, sol, slices: int = 4, kinematics_w0_coeff: float | None = None):
+        from .solver import build_kinematics
+        from .mesh import _cs, _circle
+        self.sol = sol
+        d = sol.design
+        self.g, self.levels, scale = cone_levels(sol, slices)
+        w0c = kinematics_w0_coeff if kinematics_w0_coeff is not None else d["wave_generator.w0_coeff"]
+        self.kins = [build_kinematics(d.with_values({"wave_generator.w0_coeff": w0c * s}))
+                     for s in scale]
+        self.scale = scale
+        g = self.g
+        z0, z1 = g.teeth_z
+        rim = _cs([ring_from_pitch(g.fs_pitch_path, g.z1)]) - _cs([_circle(g.fs_inner_radius, 0.005)])
+        self.rim = rim.extrude(z1 - z0, n_divisions=slices - 1 if slices > 1 else 0).translate((0, 0, z0))
+        cs2 = cs_cross_section(sol, g.cs_outer_radius)
+        pad = 0.1 * (z1 - z0)                       # taller than the rim: no coplanar faces
+        self.cs = cs2.extrude(z1 - z0 + 2 * pad).translate((0, 0, z0 - pad))
+        self.z1n, self.z2n = d.z1, d.z2
+
+    def _warp(self, phi0):
+        prof = self.sol.profile
+        z1, z2 = self.z1n, self.z2n
+        pitch1 = 2 * math.pi / z1
+        levels, kins = self.levels, self.kins
+        phis = phi0 + pitch1 * np.arange(z1)
+        poses = [k.cs_pose(phis) for k in kins]
+
+        def warp(v):
+            v = np.asarray(v)
+            out = v.copy()
+            th = np.arctan2(v[:, 0], v[:, 1])
+            k = np.round(th / pitch1).astype(int) % z1
+            ang = k * pitch1
+            c, s = np.cos(ang), np.sin(ang)
+            # into tooth k's frame (rotate counter-clockwise by its angle), then deform
+            x = v[:, 0] * c - v[:, 1] * s
+            y = v[:, 0] * s + v[:, 1] * c - prof.r_m
+            lev = np.clip(np.round((v[:, 2] - levels[0]) / (levels[1] - levels[0])), 0,
+                          len(levels) - 1).astype(int) if len(levels) > 1 else np.zeros(len(v), int)
+            for li, pose in enumerate(poses):
+                sel = lev == li
+                if not sel.any():
+                    continue
+                kk = k[sel]
+                P = pose.Phi[kk]
+                cp, sp = np.cos(P), np.sin(P)
+                xs = x[sel] * cp + y[sel] * sp + pose.p[kk, 0]
+                ys = -x[sel] * sp + y[sel] * cp + pose.p[kk, 1]
+                turn = 2 * math.pi * kk / z2
+                ct, st = np.cos(turn), np.sin(turn)
+                out[sel, 0] = xs * ct + ys * st
+                out[sel, 1] = -xs * st + ys * ct
+            return out
+        return warp
+
+    def position(self, phi0: float):
+        fs = self.rim.warp_batch(self._warp(phi0))
+        inter = fs ^ self.cs
+        vol = inter.volume()
+        per_tooth = np.zeros(self.z1n)
+        if vol > 0:
+            pitch1 = 2 * math.pi / self.z1n
+            for piece in inter.decompose():
+                mesh = piece.to_mesh()
+                c = np.asarray(mesh.vert_properties)[:, :3].mean(axis=0)
+                # undo the CS turn to find the FS tooth: nearest deformed tooth by angle
+                th = math.atan2(c[0], c[1])
+                k = int(np.argmin(np.abs(np.angle(np.exp(1j * (th - pitch1 * np.arange(self.z1n)
+                                                               * self.z1n / self.z2n))))))
+                per_tooth[k] += piece.volume()
+        return vol, per_tooth
+
+
+def check_3d(sol, positions: int = 64, span: str = "pitch", slices: int = 4, progress=None,
+             w0_coeff: float | None = None):
+    """Cone-aware 3-D check.  Returns a dict: overlap volume per position and per tooth, the
+    depth estimate (volume / flank area of the face) and the verdict."""
+    ch = Checker3D(sol, slices, w0_coeff)
+    period = 2 * math.pi / sol.design.z1 if span == "pitch" else math.pi
+    phis = np.arange(positions) * period / positions
+    vols, teeth = [], []
+    for phi0 in _progress(phis, progress, "3-D interference"):
+        v, t = ch.position(float(phi0))
+        vols.append(v)
+        teeth.append(t)
+    vols = np.array(vols)
+    # slice-wise 2-D check at the face ends gives the depth (the 3-D volume is its integral)
+    ends = {}
+    for z, kin in ((ch.levels[0], ch.kins[0]), (ch.levels[-1], ch.kins[-1])):
+        r = check_2d(sol, max(4, positions // 8), span, kinematics=kin)
+        ends[float(z)] = r.max_depth
+    depth = max(ends.values())
+    return {"mode": "3d", "slices": slices, "levels_mm": ch.levels.tolist(),
+            "deformation_scale": ch.scale.tolist(), "overlap_volume_mm3": vols.tolist(),
+            "max_overlap_volume_mm3": float(vols.max()),
+            "max_depth_at_face_ends_mm": ends, "interfering": bool(depth > DEPTH_TOL_MM),
+            "per_tooth_volume_mm3": [t.tolist() for t in teeth]}

@@ -114,3 +114,28 @@ def test_check_command_exit_codes(tmp_path):
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 2 and "positions" in proc.stderr
     assert not (tmp_path / "no").exists()
+
+
+def test_3d_cone_aware_sees_what_2d_cannot():
+    """A cup flexspline cones: the 2-D section at mid-face is clear, the 3-D check is not.
+    A ring flexspline does not cone: both are clear."""
+    from hdcad.interference import check_3d
+    ring = hdcad.solve(D.with_values({"flexspline.style": "ring"}))
+    r3 = check_3d(ring, 4, slices=2)
+    assert not r3["interfering"] and r3["deformation_scale"] == [1.0, 1.0, 1.0]
+    cup = hdcad.solve(D.with_values({"flexspline.style": "cup"}))
+    assert not check_2d(cup, 8).interfering
+    c3 = check_3d(cup, 4, slices=2)
+    assert c3["interfering"]
+    assert c3["deformation_scale"][0] < 1.0 < c3["deformation_scale"][-1]
+    assert min(c3["overlap_volume_mm3"]) > 100 * max(r3["overlap_volume_mm3"])
+    # without coning the 3-D overlap volume is the 2-D overlap area times the face width:
+    # two independent constructions (warped extruded mesh / deformed polygons), off-design w0
+    from hdcad.interference import Checker3D, Checker2D
+    ch = Checker3D(ring, slices=1, kinematics_w0_coeff=1.1)
+    vol, per_tooth = ch.position(0.0)
+    kin = build_kinematics(D.with_values({"wave_generator.w0_coeff": 1.1}))
+    pos = Checker2D(ring, kin).position(0.0)
+    assert vol > 1.0
+    assert vol == pytest.approx(pos.overlap_area * ch.g.face_width, rel=0.02)
+    assert per_tooth.sum() == pytest.approx(vol, rel=1e-6)
