@@ -23,6 +23,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(PY) benchmarks/bench_solve.py
+	$(PY) benchmarks/bench_solids.py
 
 clean:
 	rm -rf $(VENV) out build *.egg-info .pytest_cache
