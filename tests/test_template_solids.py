@@ -1,0 +1,55 @@
+"""Every template's parts: valid solids, volume by two routes, tooth counts and radii, STEP
+re-import, watertight STL.  (The slow end of the suite: one B-rep build per template.)"""
+
+import math
+
+import numpy as np
+import pytest
+
+bd = pytest.importorskip("build123d", reason="install the CAD extras: pip install -e '.[cad]'")
+pytest.importorskip("manifold3d")
+
+import hdcad
+from hdcad import build123d_parts as P
+from hdcad import mesh as M
+from hdcad.dimensions import part_geometry
+from hdcad.templates import list_templates, template_path
+
+NAMES = [n for n, _ in list_templates()]
+
+
+def _crossings(polys, radius):
+    n = 0
+    for poly in polys:
+        r = np.hypot(poly[:, 0], poly[:, 1]) - radius
+        n += int(np.count_nonzero(np.sign(r) != np.sign(np.roll(r, 1))))
+    return n
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_template_solids(name, tmp_path):
+    import trimesh
+    sol = hdcad.solve(hdcad.load_design(template_path(name)))
+    d = sol.design
+    g = part_geometry(sol)
+    shapes = P.parts(sol, g)
+    meshes = M.meshes(g)
+    for part, shape in shapes.items():
+        assert shape.is_valid, part
+        assert shape.volume == pytest.approx(meshes[part].volume(), rel=0.005), part
+        M.write_stl(meshes[part], tmp_path / "p.stl")
+        assert trimesh.load(str(tmp_path / "p.stl")).is_watertight, part
+    z_mid = 0.5 * sum(g.teeth_z)
+    fs = meshes["flexspline"].slice(z_mid).to_polygons()
+    cs = meshes["circular spline"].slice(z_mid).to_polygons()
+    assert _crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
+    assert _crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
+    r = np.hypot(*np.vstack(fs).T)
+    assert r.max() == pytest.approx(d.pitch_radius + d["flexspline.tooth.ha"] * d.module, abs=2e-3)
+    for part in ("flexspline", "circular spline"):
+        bd.export_step(shapes[part], str(tmp_path / "p.step"))
+        back = bd.import_step(str(tmp_path / "p.step"))
+        assert back.volume == pytest.approx(shapes[part].volume, rel=1e-6)
+        b0, b1 = shapes[part].bounding_box(), back.bounding_box()
+        assert math.isclose(b0.max.X, b1.max.X, abs_tol=1e-3) and \
+            math.isclose(b0.max.Z, b1.max.Z, abs_tol=1e-3)
