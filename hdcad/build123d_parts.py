@@ -22,28 +22,19 @@ COLOURS = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.6
            "rollers": (0.30, 0.30, 0.35)}
 
 
-def split_at_corners(path, corner_deg: float = 5.0):
-    """Split an open polyline where it turns by more than ``corner_deg`` between segments."""
-    d = np.diff(path, axis=0)
-    a = np.arctan2(d[:, 1], d[:, 0])
-    turn = np.degrees(np.abs(np.angle(np.exp(1j * np.diff(a)))))
-    cut = np.flatnonzero(turn > corner_deg) + 1
-    starts = np.concatenate([[0], cut])
-    ends = np.concatenate([cut, [len(path) - 1]])
-    return [path[i:j + 1] for i, j in zip(starts, ends) if j > i]
-
-
-def _edges(path, z=0.0):
+def _piece_edges(pieces):
+    """One spline (or line) per smooth piece of a pitch."""
     out = []
-    for piece in split_at_corners(path):
-        pts = [bd.Vector(float(x), float(y), z) for x, y in piece]
+    for piece in pieces:
+        pts = [bd.Vector(float(x), float(y), 0.0) for x, y in piece]
         out.append(bd.Edge.make_line(*pts) if len(pts) == 2 else bd.Edge.make_spline(pts))
     return out
 
 
-def toothed_wire(pitch_path, teeth: int) -> bd.Wire:
-    """Closed wire of ``teeth`` copies of a one-pitch path (angles clockwise from +y)."""
-    one = _edges(pitch_path)
+def toothed_wire(pitch_pieces, teeth: int) -> bd.Wire:
+    """Closed wire of ``teeth`` copies of a one-pitch outline given as its smooth pieces (one
+    spline each, corners between them), angles clockwise from +y."""
+    one = _piece_edges(pitch_pieces)
     edges = [e.rotate(bd.Axis.Z, -360.0 * k / teeth) for k in range(teeth) for e in one]
     return bd.Wire(edges)
 
@@ -105,7 +96,7 @@ def _single(shape) -> bd.Solid:
 # ---------------------------------------------------------------------------------------------
 def circular_spline_solid(g: PartGeometry) -> bd.Solid:
     face = bd.Face(_circle(g.cs_outer_radius),
-                   [toothed_wire(g.cs_pitch_path, g.z2)] + _hole_wires(g.cs_bolts))
+                   [toothed_wire(g.cs_pitch_pieces, g.z2)] + _hole_wires(g.cs_bolts))
     z0, z1 = g.cs_z
     solid = _prism(face, z0, z1 - z0)
     if g.cs_chamfer > 0:
@@ -117,7 +108,7 @@ def circular_spline_solid(g: PartGeometry) -> bd.Solid:
 
 def flexspline_solid(g: PartGeometry) -> bd.Solid:
     z0, z1 = g.teeth_z
-    rim = _prism(bd.Face(toothed_wire(g.fs_pitch_path, g.z1), [_circle(g.fs_inner_radius)]),
+    rim = _prism(bd.Face(toothed_wire(g.fs_pitch_pieces, g.z1), [_circle(g.rim_inner_radius)]),
                  z0, z1 - z0)
     section = g.fs_body_section()
     if section is None:
@@ -125,7 +116,7 @@ def flexspline_solid(g: PartGeometry) -> bd.Solid:
     pts = [bd.Vector(float(r), 0.0, float(z)) for r, z in section]
     prof = bd.Face(bd.Wire.make_polygon(pts, close=True))
     body = bd.Solid.revolve(prof, 360, bd.Axis.Z)
-    # the bodies share the annulus at the tooth end: a glued fuse is exact there and faster
+    # rim and wall share one cylinder: a glued fuse joins them without cutting the toothed faces
     solid = _single(body.fuse(rim, glue=True))
     if g.fs_style == "hat":
         solid = _holes(solid, g.flange_bolts, 0.0, g.flange_thickness)

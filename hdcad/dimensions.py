@@ -41,7 +41,7 @@ class PartGeometry:
     z2: int
     # flexspline
     fs_style: str
-    fs_pitch_path: np.ndarray          # open path over one FS pitch (gear frame)
+    fs_pitch_pieces: list              # smooth pieces of one FS pitch (gear frame), in order
     fs_inner_radius: float
     fs_root_radius: float
     fs_tip_radius: float
@@ -55,7 +55,7 @@ class PartGeometry:
     flange_thickness: float
     flange_bolts: Bolts | None
     # circular spline
-    cs_pitch_path: np.ndarray          # open path over one CS pitch
+    cs_pitch_pieces: list              # smooth pieces of one CS pitch, in order
     cs_tip_radius: float
     cs_root_radius: float
     cs_outer_radius: float
@@ -77,6 +77,15 @@ class PartGeometry:
     notes: list[str] = field(default_factory=list)
 
     @property
+    def fs_pitch_path(self) -> np.ndarray:
+        """Open path over one FS pitch (the pieces joined)."""
+        return _join(self.fs_pitch_pieces)
+
+    @property
+    def cs_pitch_path(self) -> np.ndarray:
+        return _join(self.cs_pitch_pieces)
+
+    @property
     def fs_outer(self) -> np.ndarray:
         """Closed polygon of the whole toothed FS outline (z1 teeth), counter-clockwise."""
         return ring_from_pitch(self.fs_pitch_path, self.z1)[::-1]
@@ -94,19 +103,27 @@ class PartGeometry:
         mid = self.fs_length - 0.5 * self.face_width
         return (mid - 0.5 * self.cs_face_width, mid + 0.5 * self.cs_face_width)
 
+    @property
+    def rim_inner_radius(self) -> float:
+        """Inner radius of the toothed-rim prism.  For cup and hat the wall runs the full length
+        inside it, so that rim and wall share one plain cylinder (``r_in + wall``) and no boolean
+        has to cut the toothed end faces."""
+        return self.fs_inner_radius + (self.wall_thickness if self.fs_style != "ring" else 0.0)
+
     def fs_body_section(self) -> np.ndarray | None:
-        """(r, z) polygon revolved into the cup/hat body (without the toothed rim)."""
+        """(r, z) polygon revolved into the cup/hat body: diaphragm or flange and the wall, up to
+        the open end (the toothed rim sits outside the wall's top part)."""
         r_in, t = self.fs_inner_radius, self.wall_thickness
-        z_teeth = self.fs_length - self.face_width
+        top = self.fs_length
         if self.fs_style == "cup":
             td = self.diaphragm_thickness
-            return np.array([[self.fs_bore_radius, 0.0], [r_in + t, 0.0], [r_in + t, z_teeth],
-                             [r_in, z_teeth], [r_in, td], [self.boss_radius, td],
+            return np.array([[self.fs_bore_radius, 0.0], [r_in + t, 0.0], [r_in + t, top],
+                             [r_in, top], [r_in, td], [self.boss_radius, td],
                              [self.boss_radius, td + 2 * td], [self.fs_bore_radius, td + 2 * td]])
         if self.fs_style == "hat":
             tf = self.flange_thickness
             return np.array([[r_in, 0.0], [self.flange_radius, 0.0], [self.flange_radius, tf],
-                             [r_in + t, tf], [r_in + t, z_teeth], [r_in, z_teeth]])
+                             [r_in + t, tf], [r_in + t, top], [r_in, top]])
         return None
 
 
@@ -114,9 +131,27 @@ def _auto(value, default):
     return value if value > 0 else default
 
 
-def part_geometry(sol, chord_tol: float = 2e-4) -> PartGeometry:
-    """Resolve the solids of a solved design (see module doc)."""
+def _join(pieces):
+    return np.vstack([pieces[0]] + [p[1:] for p in pieces[1:]])
+
+
+def _simplified(pieces, tol):
+    """Each smooth piece simplified to chordal error ``tol``, keeping at least 6 points so that a
+    spline through them follows the curve."""
+    out = []
+    for p in pieces:
+        q = simplify(p, tol)
+        if len(q) < 6 and len(p) >= 6:
+            q = p[np.linspace(0, len(p) - 1, 6).round().astype(int)]
+        out.append(q)
+    return out
+
+
+def part_geometry(sol, chord_tol_coeff: float = 4e-4) -> PartGeometry:
+    """Resolve the solids of a solved design (see module doc).  Tooth outlines are kept to a
+    chordal error of ``chord_tol_coeff`` modules."""
     d = sol.design
+    chord_tol = chord_tol_coeff * d.module
     prof = sol.profile
     m = d.module
     dia = 2 * d.pitch_radius
@@ -157,10 +192,11 @@ def part_geometry(sol, chord_tol: float = 2e-4) -> PartGeometry:
                 raise DesignError("flexspline.flange_bolt_diameter", f"= {bd_:g} mm does not fit on the "
                                   f"flange (radial width {flange_r - r_in - wall:.4g} mm)")
             flange_bolts = Bolts(n, bd_, 2 * bc)
-    fs_path = simplify(prof.tooth_outline(per_segment=400, closed=False), chord_tol)
+    from .profile import tooth_pieces
+    fs_pieces = _simplified(tooth_pieces(prof), chord_tol)
 
     # --- circular spline --------------------------------------------------------------------
-    cs_path = simplify(sol.cs_outline, chord_tol)
+    cs_pieces = _simplified(sol.cs_pieces, chord_tol)
     r_out = 0.5 * _auto(d["circular_spline.outer_diameter"], 2 * sol.cs_root_radius + 0.25 * dia)
     if r_out <= sol.cs_root_radius + 0.5 * m:
         raise DesignError("circular_spline.outer_diameter", f"= {2 * r_out:g} mm must exceed the CS root "
@@ -229,9 +265,9 @@ def part_geometry(sol, chord_tol: float = 2e-4) -> PartGeometry:
             raise DesignError("wave_generator.roller_diameter", "the rollers on each side overlap; use "
                               "smaller rollers or a larger roller_angle_deg")
     return PartGeometry(
-        d.z1, d.z2, style, fs_path, r_in, prof.root_radius, prof.tip_radius, face, length, wall, td,
+        d.z1, d.z2, style, fs_pieces, r_in, prof.root_radius, prof.tip_radius, face, length, wall, td,
         boss, bore, flange_r, flange_t, flange_bolts,
-        cs_path, sol.cs_tip_radius, sol.cs_root_radius, r_out, cs_face, cs_bolts, chamfer,
+        cs_pieces, sol.cs_tip_radius, sol.cs_root_radius, r_out, cs_face, cs_bolts, chamfer,
         wg_type, cam, bearing_outer, bearing, bore_r, flat, kw, kd, hub_r, roller_r, centres)
 
 

@@ -72,14 +72,21 @@ def flexspline_mesh(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0):
         outer = outer.offset(-xy_comp, m3.JoinType.Round, 2.0, 16)     # teeth shrink
     if tip_clear:
         outer = outer ^ _cs([_circle(g.fs_tip_radius - tip_clear, tol)])
-    rim = outer - _cs([_circle(g.fs_inner_radius, tol)])
+    section = g.fs_body_section()
+    # For cup and hat every rim/wall intersection is made transversal: the rim's inner radius
+    # lies inside the wall, and the wall ends tol/5 above the rim's top (a sub-micron lip).  A
+    # union of coincident, differently tessellated faces leaves vertex pairs 1e-14 mm apart,
+    # which float32 STL merges into non-manifold edges.
+    r_rim = g.fs_inner_radius + (0.75 * g.wall_thickness if section is not None else 0.0)
+    if section is not None:
+        section = section.copy()
+        section[section[:, 1] >= g.fs_length - 1e-12, 1] = g.fs_length + 0.2 * tol
+    rim = outer - _cs([_circle(r_rim, tol)])
     z0, z1 = g.teeth_z
     solid = _extrude(rim, z0, z1 - z0)
-    section = g.fs_body_section()
     if section is not None:
         n = max(64, int(math.ceil(math.pi / math.acos(1 - tol / g.fs_inner_radius))))
-        body = _cs([section]).revolve(n, 360.0)
-        solid = solid + body
+        solid = solid + _cs([section]).revolve(n, 360.0)
         if g.fs_style == "hat" and g.flange_bolts is not None:
             holes = _holes2d(g.flange_bolts, tol)
             solid = solid - _extrude(holes, -1.0, g.flange_thickness + 2.0)
@@ -117,10 +124,8 @@ def meshes(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0) -> dict:
 
 
 def to_trimesh(manifold):
-    """trimesh of a manifold, with near-degenerate slivers (from booleans on shared faces)
-    collapsed first: written as float32 STL they would otherwise merge into non-manifold edges."""
     import trimesh
-    mesh = manifold.simplify(1e-6).to_mesh()
+    mesh = manifold.to_mesh()
     return trimesh.Trimesh(np.asarray(mesh.vert_properties)[:, :3], np.asarray(mesh.tri_verts),
                            process=False)
 

@@ -307,6 +307,26 @@ class ToothProfile:
         return np.vstack([path, rim, path[:1]])[::-1].copy()
 
 
+def tooth_pieces(profile: "ToothProfile", per_segment: int = 400, land_points: int = 60):
+    """The one-pitch outline of :meth:`ToothProfile.tooth_outline` as its smooth pieces, in order:
+    root land, left flank, top land, right flank, root land (zero-length lands left out).
+    Consecutive pieces share their end points; the joints are the tooth's corners."""
+    half_pitch = math.pi / profile.z
+    _, flank = profile.sample(per_segment)
+    flank = flank + np.array([0.0, profile.r_m])
+    ang_root = math.atan2(flank[0, 0], flank[0, 1])
+    ang_tip = math.atan2(flank[-1, 0], flank[-1, 1])
+    pieces = []
+    if half_pitch - ang_root > 1e-12:
+        pieces.append(profile.root_radius * _cw(np.linspace(-half_pitch, -ang_root, land_points)))
+    pieces.append(flank * np.array([-1.0, 1.0]))
+    pieces.append(profile.tip_radius * _cw(np.linspace(-ang_tip, ang_tip, land_points)))
+    pieces.append(flank[::-1])
+    if half_pitch - ang_root > 1e-12:
+        pieces.append(profile.root_radius * _cw(np.linspace(ang_root, half_pitch, land_points)))
+    return pieces
+
+
 def _drop_repeats(points, tol=1e-12):
     """Remove consecutive duplicate points."""
     keep = np.ones(len(points), bool)

@@ -79,6 +79,7 @@ class Solution:
     zone_split_deg: float
     edge_contacts: list[dict] = field(default_factory=list)
     marginal_contacts: list[Domain] = field(default_factory=list)
+    cs_pieces: list = field(default_factory=list)     # cs_outline's smooth pieces, in order
     notes: list[str] = field(default_factory=list)
 
     # --- export --------------------------------------------------------------------------
@@ -308,7 +309,7 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     union = float(any_contact.sum() * step) if any_contact.any() else 0.0
     tic, tic_range = _teeth_in_contact(any_contact, phi, d.z1)
 
-    outline = _cs_outline(flank.r, theta_final, r_tip_cs, r_root_cs, d.z2, m)
+    outline, cs_pieces = _cs_outline(flank.r, theta_final, r_tip_cs, r_root_cs, d.z2, m)
     edges = _edge_contacts(profile, roots, phi, r_c, th_c, flank.r, theta_final, band_lo, band_hi)
     notes = []
     if not physical.any():
@@ -316,7 +317,7 @@ def solve(design: Design, phi_step_deg: float | None = None) -> Solution:
     return Solution(d, profile, kin, roots, physical, zone_of, domains, zones, gap, union, tic,
                     tic_range, junctions, jump, r_tip_cs, r_root_cs, flank, flank.r, theta_final,
                     outline, math.degrees(zone_split) if math.isfinite(zone_split) else None,
-                    edges, marginal, notes)
+                    edges, marginal, cs_pieces, notes)
 
 
 def _edge_contacts(profile, roots, phi, r_c, th_c, r_flank, th_flank, band_lo, band_hi):
@@ -505,4 +506,12 @@ def _cs_outline(r, theta, r_tip, r_root, z2, m):
     # right half from the tooth-space middle outwards
     right = np.vstack([root_arc[::-1], bez[::-1][:-1], flank[::-1], tip_arc])
     left = right[::-1] * np.array([-1.0, 1.0])
-    return np.vstack([left, right[1:]])
+    outline = np.vstack([left, right[1:]])
+    # smooth pieces between the corners (tip edges, top transition corners)
+    bottom = np.vstack([root_arc[::-1], bez[::-1]])
+    mirror = np.array([-1.0, 1.0])
+    pieces = [tip_arc[::-1] * mirror, np.vstack([polar_to_xy(np.array([r_tip]), theta[:1]), flank[1:]]) * mirror,
+              np.vstack([bottom[::-1] * mirror, bottom[1:]]), flank[::-1],
+              np.vstack([flank[:1], tip_arc])]
+    pieces[0] = np.vstack([pieces[0], flank[:1] * mirror])
+    return outline, pieces

@@ -45,7 +45,9 @@ def test_template_solids(name, tmp_path):
     assert _crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
     assert _crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
     r = np.hypot(*np.vstack(fs).T)
-    assert r.max() == pytest.approx(d.pitch_radius + d["flexspline.tooth.ha"] * d.module, abs=2e-3)
+    assert r.max() == pytest.approx(sol.profile.tip_radius, abs=2e-3)      # designed tip circle
+    rc = np.hypot(*np.vstack(cs).T)
+    assert rc.min() == pytest.approx(sol.cs_tip_radius, abs=2e-3)
     for part in ("flexspline", "circular spline"):
         bd.export_step(shapes[part], str(tmp_path / "p.step"))
         back = bd.import_step(str(tmp_path / "p.step"))
