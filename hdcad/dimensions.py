@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import DesignError
-from .outlines import ring_from_pitch, simplify
+from .outlines import polygon_area, ring_from_pitch, simplify  # noqa: F401 (re-export)
 
 
 @dataclass
@@ -281,8 +281,3 @@ def _offset_closed(curve, distance):
     sign = np.sign(np.sum(n * curve, axis=1))
     n *= sign[:, None]
     return curve + distance * n
-
-
-def polygon_area(poly) -> float:
-    x, y = poly[:, 0], poly[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))

@@ -24,6 +24,7 @@ def parse_formats(text: str) -> list[str]:
 def write_dxf(g, sol, path):
     """Toothed outlines (FS, CS, cam) and one tooth profile of each gear, on named layers."""
     import ezdxf
+    from .outlines import circle_points
     doc = ezdxf.new("R2010", setup=True)
     doc.units = ezdxf.units.MM
     msp = doc.modelspace()
@@ -36,9 +37,9 @@ def write_dxf(g, sol, path):
                            dxfattribs={"layer": layer})
 
     poly(g.fs_outer, "FLEXSPLINE")
-    poly(_circle(g.fs_inner_radius), "FLEXSPLINE")
+    poly(circle_points(g.fs_inner_radius, 720), "FLEXSPLINE")
     poly(g.cs_inner, "CIRCULAR_SPLINE")
-    poly(_circle(g.cs_outer_radius), "CIRCULAR_SPLINE")
+    poly(circle_points(g.cs_outer_radius, 720), "CIRCULAR_SPLINE")
     if g.cam_profile is not None:
         poly(g.cam_profile, "WAVE_GENERATOR")
     # the tooth profiles themselves, offset beside the gears
@@ -47,11 +48,6 @@ def write_dxf(g, sol, path):
     poly(sol.cs_outline - np.array([0.0, sol.cs_root_radius]) + shift + np.array([3.0, 0.0]),
          "PROFILES", closed=False)
     doc.saveas(str(path))
-
-
-def _circle(r, n=720):
-    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
 
 
 def build(sol, out, formats, log=print) -> dict:

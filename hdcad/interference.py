@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .outlines import cs_pitch_outline, deformed_teeth, involute_cs_pitch_outline, ring_from_pitch
+from .outlines import (ccw, circle_points, cs_pitch_outline, deformed_teeth,
+                       involute_cs_pitch_outline, resample, ring_from_pitch)
 
 DEPTH_TOL_MM = 1e-3     # overlap deeper than this is interference
 CONTACT_TOL_COEFF = 4e-5   # a loaded flank closer than this (x module) to the CS is in contact
@@ -53,16 +54,9 @@ def cs_cross_section(sol, outer_radius: float | None = None):
     m3 = _m3()
     inner = ring_from_pitch(cs_outline_pitch(sol), sol.design.z2)
     r_out = outer_radius or sol.cs_root_radius + 3 * sol.design.module
-    a = np.linspace(0, 2 * math.pi, 256, endpoint=False)
-    outer = r_out * np.stack([np.sin(a), np.cos(a)], axis=1)
+    outer = circle_points(r_out, 256)
     # contours: outer counter-clockwise (positive), inner clockwise (hole)
-    return m3.CrossSection([_ccw(outer), _ccw(inner)[::-1]], m3.FillRule.EvenOdd)
-
-
-def _ccw(poly):
-    x, y = poly[:, 0], poly[:, 1]
-    area = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
-    return poly if area > 0 else poly[::-1]
+    return m3.CrossSection([ccw(outer), ccw(inner)[::-1]], m3.FillRule.EvenOdd)
 
 
 @dataclass
@@ -133,7 +127,7 @@ class Checker2D:
         self.z1, self.z2 = d.z1, d.z2
         pitch = cs_outline_pitch(sol)
         self.cs_pitch = pitch
-        ring = ring_from_pitch(_densify(pitch, 5e-3), self.z2)
+        ring = ring_from_pitch(resample(pitch, 5e-3), self.z2)
         self.ring = ring
         self.tree = cKDTree(ring)
         # loaded-flank sample of the tooth (right flank, tooth frame) for clearance/backlash
@@ -152,7 +146,7 @@ class Checker2D:
     def position(self, phi0: float) -> PositionResult:
         m3 = _m3()
         teeth = deformed_teeth(self.sol, phi0, self.kin)
-        polys = [_ccw(t) for t in teeth]
+        polys = [ccw(t) for t in teeth]
         fs = m3.CrossSection(polys, m3.FillRule.Positive)
         inter = fs ^ self.cs
         tooth_area = np.zeros(self.z1)
@@ -214,16 +208,6 @@ class Checker2D:
         return self.r_ref * gap.min(axis=0)
 
 
-def _rot(p, a):
-    c, s = math.cos(a), math.sin(a)
-    return np.stack([p[:, 0] * c + p[:, 1] * s, -p[:, 0] * s + p[:, 1] * c], axis=1)
-
-
-def _densify(path, spacing):
-    from .outlines import resample
-    return resample(path, spacing)
-
-
 def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
              kinematics=None) -> CheckResult:
     """Run the 2-D check at ``positions`` wave-generator positions over one tooth-passing period
@@ -275,7 +259,7 @@ class Checker3D:
 
     def __init__(self, sol, slices: int = 4, kinematics_w0_coeff: float | None = None):
         from .solver import build_kinematics
-        from .mesh import _cs, _circle
+        from .mesh import _circle, _cs
         self.sol = sol
         d = sol.design
         self.g, self.levels, scale = cone_levels(sol, slices)

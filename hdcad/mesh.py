@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from .dimensions import PartGeometry
-from .outlines import ring_from_pitch
+from .outlines import ccw, circle_points, ring_from_pitch
 
 
 def _m3():
@@ -22,20 +22,15 @@ def _m3():
     return manifold3d
 
 
-def _ccw(p):
-    x, y = p[:, 0], p[:, 1]
-    return p if np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) > 0 else p[::-1]
-
-
 def _circle(r, tol):
+    """Circle polygon with chordal error ``tol``."""
     n = max(64, int(math.ceil(math.pi / math.acos(max(-1.0, 1 - tol / r)))))
-    a = np.linspace(0, 2 * math.pi, n, endpoint=False)
-    return np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
+    return circle_points(r, n)
 
 
 def _cs(polys):
     m3 = _m3()
-    return m3.CrossSection([_ccw(np.asarray(p, float)) for p in polys], m3.FillRule.Positive)
+    return m3.CrossSection([ccw(np.asarray(p, float)) for p in polys], m3.FillRule.Positive)
 
 
 def _extrude(section, z0, h):

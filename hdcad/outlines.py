@@ -24,6 +24,23 @@ def rotate(points, angle):
     return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
 
 
+def polygon_area(poly) -> float:
+    """Signed area (counter-clockwise positive)."""
+    x, y = poly[:, 0], poly[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def ccw(poly):
+    """The polygon, counter-clockwise."""
+    return poly if polygon_area(poly) > 0 else poly[::-1]
+
+
+def circle_points(radius, n: int, centre=(0.0, 0.0)):
+    """``n`` points of a circle, counter-clockwise from +x."""
+    a = 2 * math.pi * np.arange(n) / n
+    return np.stack([radius * np.cos(a), radius * np.sin(a)], axis=1) + np.asarray(centre)
+
+
 def resample(path, spacing):
     """Points along a polyline at (at most) ``spacing`` apart, keeping every vertex that bends."""
     seg = np.hypot(*np.diff(path, axis=0).T)

@@ -13,6 +13,7 @@ bd = pytest.importorskip("build123d", reason="install the CAD extras: pip instal
 pytest.importorskip("manifold3d")
 
 import hdcad
+from helpers import crossings
 from hdcad import build123d_parts as P
 from hdcad import mesh as M
 from hdcad.dimensions import part_geometry, polygon_area
@@ -57,22 +58,14 @@ def test_prismatic_volumes_from_area_times_width(built):
         assert shapes["flexspline"].volume == pytest.approx(fs_area * g.face_width, rel=0.005)
 
 
-def _count_crossings(section_polys, radius):
-    n = 0
-    for poly in section_polys:
-        r = np.hypot(poly[:, 0], poly[:, 1]) - radius
-        n += int(np.count_nonzero(np.sign(r) != np.sign(np.roll(r, 1))))
-    return n
-
-
 def test_tooth_counts_and_radii(built):
     _, sol, g, shapes, meshes = built
     d = sol.design
     z_mid = 0.5 * sum(g.teeth_z)
     fs = meshes["flexspline"].slice(z_mid).to_polygons()
-    assert _count_crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
+    assert crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
     cs = meshes["circular spline"].slice(z_mid).to_polygons()
-    assert _count_crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
+    assert crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
     bb = shapes["flexspline"].bounding_box()
     r_fs = g.fs_tip_radius if g.fs_style != "hat" else g.flange_radius
     assert bb.max.X == pytest.approx(r_fs, abs=2e-3)

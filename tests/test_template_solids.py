@@ -10,20 +10,13 @@ bd = pytest.importorskip("build123d", reason="install the CAD extras: pip instal
 pytest.importorskip("manifold3d")
 
 import hdcad
+from helpers import crossings
 from hdcad import build123d_parts as P
 from hdcad import mesh as M
 from hdcad.dimensions import part_geometry
 from hdcad.templates import list_templates, template_path
 
 NAMES = [n for n, _ in list_templates()]
-
-
-def _crossings(polys, radius):
-    n = 0
-    for poly in polys:
-        r = np.hypot(poly[:, 0], poly[:, 1]) - radius
-        n += int(np.count_nonzero(np.sign(r) != np.sign(np.roll(r, 1))))
-    return n
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -42,8 +35,8 @@ def test_template_solids(name, tmp_path):
     z_mid = 0.5 * sum(g.teeth_z)
     fs = meshes["flexspline"].slice(z_mid).to_polygons()
     cs = meshes["circular spline"].slice(z_mid).to_polygons()
-    assert _crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
-    assert _crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
+    assert crossings(fs, 0.5 * (g.fs_root_radius + g.fs_tip_radius)) == 2 * d.z1
+    assert crossings(cs, 0.5 * (g.cs_tip_radius + g.cs_root_radius)) == 2 * d.z2
     r = np.hypot(*np.vstack(fs).T)
     assert r.max() == pytest.approx(sol.profile.tip_radius, abs=2e-3)      # designed tip circle
     rc = np.hypot(*np.vstack(cs).T)
