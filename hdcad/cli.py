@@ -193,7 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--template", help="check a template by name (see: hdcad templates)")
     c.add_argument("-n", "--positions", type=int, default=64, help="wave-generator positions (64)")
     c.add_argument("--span", choices=("pitch", "turn"), default="pitch",
-                   help="positions over one tooth-passing period (default) or half a WG turn")
+                   help="positions over one tooth-passing period (default) or a full WG turn")
     c.add_argument("--w0-coeff", type=float, default=None,
                    help="off-design: deform the flexspline with this w0_coeff against the CS as designed")
     c.add_argument("--3d", dest="three_d", action="store_true",

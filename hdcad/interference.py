@@ -211,11 +211,11 @@ class Checker2D:
 def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
              kinematics=None) -> CheckResult:
     """Run the 2-D check at ``positions`` wave-generator positions over one tooth-passing period
-    (``span="pitch"``: tooth 0 from 0 to one FS pitch) or a half turn of the wave generator
-    (``span="turn"``: the two-lobe pattern repeats every 180 deg).  ``kinematics`` runs the
-    as-designed parts with another deformation (off-design: e.g. a larger w0)."""
+    (``span="pitch"``: tooth 0 from 0 to one FS pitch, every distinct meshing state) or a full
+    turn of the wave generator (``span="turn"``: tooth 0 passes ``2 pi z2 / z1`` of material
+    angle).  ``kinematics`` runs the as-designed parts with another deformation (off-design)."""
     ch = Checker2D(sol, kinematics)
-    period = 2 * math.pi / sol.design.z1 if span == "pitch" else math.pi
+    period = _span(sol, span)
     phis = np.arange(positions) * period / positions
     results = []
     for phi0 in _progress(phis, progress, "interference"):
@@ -223,6 +223,13 @@ def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
     depth = max(p.max_depth for p in results)
     area = max(p.overlap_area for p in results)
     return CheckResult(results, depth > DEPTH_TOL_MM, depth, area, "2d")
+
+
+def _span(sol, span):
+    """Material angle of tooth 0 covered: one FS pitch, or one wave-generator turn (in the WG
+    frame the flexspline passes z2/z1 of a turn while the WG turns once)."""
+    d = sol.design
+    return 2 * math.pi / d.z1 if span == "pitch" else 2 * math.pi * d.z2 / d.z1
 
 
 def _progress(items, enabled, desc):
@@ -335,7 +342,7 @@ def check_3d(sol, positions: int = 64, span: str = "pitch", slices: int = 4, pro
     """Cone-aware 3-D check.  Returns a dict: overlap volume per position and per tooth, the
     depth estimate (volume / flank area of the face) and the verdict."""
     ch = Checker3D(sol, slices, w0_coeff)
-    period = 2 * math.pi / sol.design.z1 if span == "pitch" else math.pi
+    period = _span(sol, span)
     phis = np.arange(positions) * period / positions
     vols, teeth = [], []
     for phi0 in _progress(phis, progress, "3-D interference"):

@@ -33,6 +33,11 @@ def _cs(polys):
     return m3.CrossSection([ccw(np.asarray(p, float)) for p in polys], m3.FillRule.Positive)
 
 
+def ccw_rz(poly):
+    """(r, z) polygon as a CrossSection for revolving."""
+    return _cs([poly])
+
+
 def _extrude(section, z0, h):
     return section.extrude(h).translate((0.0, 0.0, z0))
 
@@ -57,7 +62,15 @@ def circular_spline_mesh(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0)
     if holes is not None:
         ring = ring - holes
     z0, z1 = g.cs_z
-    return _extrude(ring, z0, z1 - z0)
+    solid = _extrude(ring, z0, z1 - z0)
+    if g.cs_chamfer > 0:                       # 45 deg chamfers on the outer circular edges
+        c, R = g.cs_chamfer, g.cs_outer_radius
+        n = max(64, int(math.ceil(math.pi / math.acos(1 - tol / R))))
+        for z, sgn in ((z0, 1.0), (z1, -1.0)):
+            tri = np.array([[R - c, z - sgn * 1e-3], [R + 1e-3, z - sgn * 1e-3],
+                            [R + 1e-3, z + sgn * (c + 1e-3)]])
+            solid = solid - ccw_rz(tri).revolve(n, 360.0)
+    return solid
 
 
 def flexspline_mesh(g: PartGeometry, tol=0.005, xy_comp=0.0, tip_clear=0.0):

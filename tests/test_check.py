@@ -139,3 +139,16 @@ def test_3d_cone_aware_sees_what_2d_cannot():
     assert vol > 1.0
     assert vol == pytest.approx(pos.overlap_area * ch.g.face_width, rel=0.02)
     assert per_tooth.sum() == pytest.approx(vol, rel=1e-6)
+
+
+def test_full_turn_span_repeats_the_pitch_period(default_solution):
+    from hdcad.interference import _span
+    assert _span(default_solution, "turn") == pytest.approx(2 * math.pi * 162 / 160)
+    turn = check_2d(default_solution, 5, "turn")
+    assert not turn.interfering
+    # the meshing state depends only on phi0 modulo one FS pitch
+    ch = Checker2D(default_solution)
+    a, b = ch.position(0.003), ch.position(0.003 + 2 * math.pi / 160)
+    assert a.teeth_in_contact == b.teeth_in_contact
+    assert np.allclose(np.sort(a.clearance[np.isfinite(a.clearance)]),
+                       np.sort(b.clearance[np.isfinite(b.clearance)]), atol=1e-9)

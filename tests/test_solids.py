@@ -151,3 +151,15 @@ def test_bad_dimensions_exit_2_no_files(tmp_path, text, key):
     assert key in proc.stderr
     assert not out.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
+
+
+def test_chamfer_in_brep_and_mesh():
+    d = hdcad.default_design().with_values({"flexspline.style": "ring", "circular_spline.chamfer": 1.0})
+    sol = hdcad.solve(d)
+    g = part_geometry(sol)
+    brep = P.circular_spline_solid(g)
+    plain = P.circular_spline_solid(part_geometry(hdcad.solve(d.with_values({"circular_spline.chamfer": 0.0}))))
+    removed = 2 * math.pi * g.cs_outer_radius * 0.5 * 1.0**2 * 2       # two 45-deg chamfers
+    assert brep.is_valid
+    assert plain.volume - brep.volume == pytest.approx(removed, rel=0.02)
+    assert brep.volume == pytest.approx(M.circular_spline_mesh(g).volume(), rel=0.005)
