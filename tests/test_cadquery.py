@@ -35,6 +35,6 @@ def test_cadquery_parts_equal_build123d_parts(tmp_path):
         ref["circular spline"].volume, rel=1e-9)
     asm = hcq.assembly(sol)
     path = tmp_path / "asm.step"
-    asm.save(str(path))
+    asm.export(str(path))
     text = path.read_text(errors="ignore")
     assert "flexspline" in text and "circular_spline" in text
