@@ -170,6 +170,25 @@ def cmd_build(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    design = _load(args.design, args.template)
+    from .sweep import parse_vary, plot_sweep, run_sweep, write_csv
+    varies = [parse_vary(design, v) for v in args.vary]
+    if not 1 <= len(varies) <= 2:
+        raise DesignError("", "give one or two --vary KEY=START:STOP:COUNT")
+    rows = run_sweep(design, varies, args.workers, progress=not args.quiet)
+    from .atomic import OutputSet
+    with OutputSet(args.output) as out:
+        write_csv(rows, out.path("sweep.csv"))
+        if not args.no_plots:
+            plot_sweep(rows, varies, out.path("sweep.png"))
+    bad = sum(1 for r in rows if r["error"])
+    print(f"hdcad sweep: {len(rows)} points over {', '.join(v.key for v in varies)}"
+          + (f" ({bad} impossible designs, see the error column)" if bad else ""))
+    print("wrote: " + ", ".join(str(p) for p in out.written))
+    return 0
+
+
 def cmd_templates(args) -> int:
     from .templates import list_templates
     for name, line in list_templates():
@@ -210,6 +229,16 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--format", default="step,stl,3mf,dxf", help="comma separated: step,stl,3mf,dxf")
     b.add_argument("--no-plots", action="store_true", help="skip the solver's PNG plots")
     b.set_defaults(func=cmd_build)
+    w = sub.add_parser("sweep", help="vary one or two design keys on a grid (parallel)")
+    w.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    w.add_argument("--template", help="start from a template by name")
+    w.add_argument("--vary", action="append", default=[], metavar="KEY=START:STOP:COUNT",
+                   help="a design key (dotted or unique short name) and its grid; once or twice")
+    w.add_argument("-o", "--output", default="out", help="output folder for sweep.csv / sweep.png")
+    w.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    w.add_argument("--no-plots", action="store_true")
+    w.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    w.set_defaults(func=cmd_sweep)
     t = sub.add_parser("templates", help="list the design templates")
     t.set_defaults(func=cmd_templates)
     return p

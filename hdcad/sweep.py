@@ -1,0 +1,187 @@
+"""Parameter sweeps: one or two design keys varied on a grid, every point solved.
+
+``--vary KEY=START:STOP:COUNT`` (inclusive ends, ``COUNT`` points).  ``KEY`` is a dotted design
+key (``flexspline.tooth.zeta_deg``) or a short name that is unique among the keys of the design
+(``zeta_deg``).  Each point reports the merged domains, the gap, the union width, the teeth in
+contact and the junction jump (NaN where a zone is absent); a point whose design is impossible
+is kept with its error message.  Points run in parallel on the machine's cores.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+
+from .design import Design
+from .errors import DesignError
+
+METRICS = ("engagement_start_deg", "engagement_end_deg", "ingression_start_deg",
+           "ingression_end_deg", "gap_deg", "union_width_deg", "teeth_in_contact",
+           "junction_jump_deg")
+
+
+@dataclass(frozen=True)
+class Vary:
+    key: str
+    values: np.ndarray
+
+
+def resolve_key(design: Design, name: str) -> str:
+    """Dotted key for ``name`` (dotted already, or a unique short name)."""
+    keys = [f"{t}.{k}" for t, ks in design.values.items() for k in ks]
+    if name in keys:
+        return name
+    hits = [k for k in keys if k.rsplit(".", 1)[1] == name]
+    if len(hits) == 1:
+        return hits[0]
+    if not hits:
+        raise DesignError(name, "is not a design key (see templates/default.toml)")
+    raise DesignError(name, f"is ambiguous: {', '.join(hits)}; give the dotted key")
+
+
+def parse_vary(design: Design, spec: str) -> Vary:
+    """``KEY=START:STOP:COUNT`` -> :class:`Vary` (clear errors for malformed specs)."""
+    if "=" not in spec:
+        raise DesignError("", f"--vary {spec!r}: expected KEY=START:STOP:COUNT")
+    name, rng = spec.split("=", 1)
+    key = resolve_key(design, name.strip())
+    parts = rng.split(":")
+    if len(parts) != 3:
+        raise DesignError(key, f"--vary {spec!r}: expected START:STOP:COUNT")
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+        count = int(parts[2])
+    except ValueError:
+        raise DesignError(key, f"--vary {spec!r}: START and STOP must be numbers and COUNT a whole "
+                          "number") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise DesignError(key, f"--vary {spec!r}: START and STOP must be finite")
+    if not 1 <= count <= 100000:
+        raise DesignError(key, f"--vary {spec!r}: COUNT = {count} must lie in [1, 100000]")
+    if isinstance(design[key], str):
+        raise DesignError(key, "is not numeric and cannot be swept")
+    values = np.linspace(start, stop, count)
+    if isinstance(design[key], int) and not isinstance(design[key], bool):
+        if not np.allclose(values, np.round(values)):
+            raise DesignError(key, f"--vary {spec!r}: this key takes whole numbers")
+        values = np.round(values)
+    # the ends must be valid designs (keys and tooth geometry): impossible bounds fail up front
+    from .solver import build_kinematics, build_profile
+    for v in (values[0], values[-1]):
+        d = design.with_values({key: _cast(design, key, v)})
+        build_profile(d)
+        build_kinematics(d)
+    return Vary(key, values)
+
+
+def _cast(design, key, value):
+    return int(round(value)) if isinstance(design[key], int) else float(value)
+
+
+def metrics(sol) -> dict:
+    eng, ing = sol.zones["engagement"], sol.zones["ingression"]
+    nan = float("nan")
+    return {
+        "engagement_start_deg": eng.phi_start_deg if eng else nan,
+        "engagement_end_deg": eng.phi_end_deg if eng else nan,
+        "ingression_start_deg": ing.phi_start_deg if ing else nan,
+        "ingression_end_deg": ing.phi_end_deg if ing else nan,
+        "gap_deg": sol.gap_deg,
+        "union_width_deg": sol.union_width_deg,
+        "teeth_in_contact": sol.teeth_in_contact,
+        "junction_jump_deg": sol.junction_angle_jump_deg,
+    }
+
+
+def _evaluate(args):
+    design_values, changes = args
+    from .design import design_from_dict, _nest
+    from .solver import solve
+    try:
+        d = design_from_dict(_nest(design_values)).with_values(changes)
+        return {**metrics(solve(d)), "error": ""}
+    except DesignError as exc:
+        return {**{k: float("nan") for k in METRICS}, "error": str(exc)}
+
+
+def run_sweep(design: Design, varies: list[Vary], workers: int | None = None,
+              progress: bool = False) -> list[dict]:
+    """Solve every grid point; rows carry the varied values, the metrics and any error."""
+    if not 1 <= len(varies) <= 2:
+        raise DesignError("", "give one or two --vary options")
+    grids = np.meshgrid(*[v.values for v in varies], indexing="ij")
+    points = [tuple(g.ravel()[i] for g in grids) for i in range(grids[0].size)]
+    jobs = [(design.values, {v.key: _cast(design, v.key, x) for v, x in zip(varies, p)})
+            for p in points]
+    workers = workers or os.cpu_count() or 1
+    if workers == 1 or len(jobs) < 4:
+        it = map(_evaluate, jobs)
+        results = list(_bar(it, len(jobs), progress))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(_bar(pool.map(_evaluate, jobs, chunksize=max(1, len(jobs) // (8 * workers))),
+                                len(jobs), progress))
+    return [{**{v.key: x for v, x in zip(varies, p)}, **r} for p, r in zip(points, results)]
+
+
+def _bar(it, total, enabled):
+    if not enabled:
+        return it
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        return it
+    return tqdm(it, total=total, desc="sweep", unit="pt", leave=False)
+
+
+def write_csv(rows, path):
+    import csv
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        for r in rows:
+            w.writerow(r)
+
+
+def plot_sweep(rows, varies, path):
+    """Line plots for one parameter, heat maps (gap, union, teeth in contact) for two."""
+    from .plots import _pyplot
+    plt = _pyplot()
+    if len(varies) == 1:
+        key = varies[0].key
+        x = np.array([r[key] for r in rows])
+        fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+        for name, style in (("engagement_start_deg", "b--"), ("engagement_end_deg", "b-"),
+                            ("ingression_start_deg", "r--"), ("ingression_end_deg", "r-")):
+            axes[0].plot(x, [r[name] for r in rows], style, label=name.replace("_deg", ""))
+        axes[0].set_ylabel("phi (deg)")
+        axes[0].legend(fontsize=8)
+        axes[1].plot(x, [r["gap_deg"] for r in rows], "k-", label="gap")
+        axes[1].plot(x, [r["union_width_deg"] for r in rows], "g-", label="union width")
+        axes[1].set_ylabel("deg")
+        axes[1].legend(fontsize=8)
+        axes[2].plot(x, [r["teeth_in_contact"] for r in rows], "m-")
+        axes[2].set_ylabel("teeth in contact")
+        axes[2].set_xlabel(key)
+        for ax in axes:
+            ax.grid(alpha=0.3)
+    else:
+        k1, k2 = varies[0].key, varies[1].key
+        n1, n2 = len(varies[0].values), len(varies[1].values)
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
+        for ax, name in zip(axes, ("gap_deg", "union_width_deg", "teeth_in_contact")):
+            z = np.array([r[name] for r in rows], float).reshape(n1, n2)
+            im = ax.imshow(z.T, origin="lower", aspect="auto",
+                           extent=[varies[0].values[0], varies[0].values[-1],
+                                   varies[1].values[0], varies[1].values[-1]])
+            fig.colorbar(im, ax=ax)
+            ax.set_title(name)
+            ax.set_xlabel(k1)
+            ax.set_ylabel(k2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

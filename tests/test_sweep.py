@@ -1,0 +1,66 @@
+"""Parameter sweeps (issue 5, first part): same numbers as single solves, clear bad specs."""
+
+import csv
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hdcad
+from hdcad.errors import DesignError
+from hdcad.sweep import metrics, parse_vary, run_sweep
+
+D = hdcad.default_design()
+
+
+def test_sweep_equals_single_solves():
+    vary = parse_vary(D, "zeta_deg=9.5:10.6:3")
+    assert vary.key == "flexspline.tooth.zeta_deg"
+    rows = run_sweep(D, [vary], workers=2)
+    assert [r[vary.key] for r in rows] == pytest.approx([9.5, 10.05, 10.6])
+    for r in rows:
+        ref = metrics(hdcad.solve(D.with_values({vary.key: r[vary.key]})))
+        for k, v in ref.items():
+            assert (math.isnan(v) and math.isnan(r[k])) or r[k] == pytest.approx(v, abs=1e-12), k
+        assert r["error"] == ""
+
+
+def test_two_parameter_grid_order():
+    rows = run_sweep(D, [parse_vary(D, "zeta_deg=9:11:2"), parse_vary(D, "hl=0.05:0.15:3")], workers=1)
+    assert len(rows) == 6
+    assert [(r["flexspline.tooth.zeta_deg"], r["flexspline.tooth.hl"]) for r in rows][:3] == \
+        [(9.0, 0.05), (9.0, 0.1), (9.0, 0.15)]
+
+
+@pytest.mark.parametrize("spec,phrase", [
+    ("zeta_deg", "KEY=START:STOP:COUNT"),
+    ("zeta_deg=5:20", "START:STOP:COUNT"),
+    ("zeta_deg=a:20:3", "must be numbers"),
+    ("zeta_deg=5:20:0", "COUNT"),
+    ("nonsense=1:2:3", "not a design key"),
+    ("face_width=5:10:3", "ambiguous"),
+    ("zeta_deg=5:60:3", "zeta_deg"),            # impossible bound
+    ("z_flex=100:101:3", "whole numbers"),
+    ("type=1:2:3", "not numeric"),
+])
+def test_bad_vary_specs(spec, phrase):
+    with pytest.raises(DesignError) as err:
+        parse_vary(D, spec)
+    assert phrase in str(err.value)
+
+
+def test_sweep_command(tmp_path):
+    exe = Path(sys.executable).with_name("hdcad")
+    out = tmp_path / "o"
+    proc = subprocess.run([str(exe), "sweep", "--vary", "zeta_deg=9:11:4", "-q", "-o", str(out)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    rows = list(csv.DictReader(open(out / "sweep.csv")))
+    assert len(rows) == 4 and "gap_deg" in rows[0]
+    assert (out / "sweep.png").read_bytes()[:4] == b"\x89PNG"
+    bad = subprocess.run([str(exe), "sweep", "--vary", "zeta_deg=5:60:3", "-o", str(tmp_path / "b")],
+                         capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and "zeta_deg" in bad.stderr and not (tmp_path / "b").exists()
