@@ -173,10 +173,23 @@ def cmd_build(args) -> int:
 def cmd_sweep(args) -> int:
     design = _load(args.design, args.template)
     from .sweep import parse_vary, plot_sweep, run_sweep, write_csv
+    if args.sensitivity:
+        from .sweep import SENS_METRICS, sensitivity
+        table = sensitivity(design)
+        print(f"{'d metric / d coefficient':<26}" + "".join(f"{m.replace('_deg', ''):>17}"
+                                                           for m in SENS_METRICS))
+        for key, row in table.items():
+            print(f"{key.rsplit('.', 1)[1]:<26}" + "".join(f"{row[m]:17.3f}" for m in SENS_METRICS))
+        from .atomic import OutputSet
+        with OutputSet(args.output) as out:
+            out.path("sensitivity.json").write_text(json.dumps(_clean(table), indent=1) + "\n")
+        print("wrote: " + ", ".join(str(p) for p in out.written))
+        return 0
     varies = [parse_vary(design, v) for v in args.vary]
     if not 1 <= len(varies) <= 2:
         raise DesignError("", "give one or two --vary KEY=START:STOP:COUNT")
-    rows = run_sweep(design, varies, args.workers, progress=not args.quiet)
+    rows = run_sweep(design, varies, args.workers, progress=not args.quiet,
+                     check_positions=args.check)
     from .atomic import OutputSet
     with OutputSet(args.output) as out:
         write_csv(rows, out.path("sweep.csv"))
@@ -236,6 +249,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a design key (dotted or unique short name) and its grid; once or twice")
     w.add_argument("-o", "--output", default="out", help="output folder for sweep.csv / sweep.png")
     w.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    w.add_argument("--check", type=int, default=0, metavar="N",
+                   help="add the 2-D interference flag, checked at N positions per point")
+    w.add_argument("--sensitivity", action="store_true",
+                   help="instead of a grid: the local sensitivity table of the tooth coefficients")
     w.add_argument("--no-plots", action="store_true")
     w.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     w.set_defaults(func=cmd_sweep)

@@ -98,25 +98,36 @@ def metrics(sol) -> dict:
 
 
 def _evaluate(args):
-    design_values, changes = args
-    from .design import design_from_dict, _nest
+    design_values, changes, check_positions = args
+    from .design import _nest, design_from_dict
     from .solver import solve
+    out = {}
     try:
         d = design_from_dict(_nest(design_values)).with_values(changes)
-        return {**metrics(solve(d)), "error": ""}
+        sol = solve(d)
+        out = {**metrics(sol), "error": ""}
+        if check_positions:
+            from .interference import check_2d
+            res = check_2d(sol, check_positions)
+            out["interfering"] = bool(res.interfering)
+            out["max_overlap_depth_mm"] = res.max_depth
     except DesignError as exc:
-        return {**{k: float("nan") for k in METRICS}, "error": str(exc)}
+        out = {**{k: float("nan") for k in METRICS}, "error": str(exc)}
+        if check_positions:
+            out.update(interfering="", max_overlap_depth_mm=float("nan"))
+    return out
 
 
 def run_sweep(design: Design, varies: list[Vary], workers: int | None = None,
-              progress: bool = False) -> list[dict]:
-    """Solve every grid point; rows carry the varied values, the metrics and any error."""
+              progress: bool = False, check_positions: int = 0) -> list[dict]:
+    """Solve every grid point; rows carry the varied values, the metrics and any error, and with
+    ``check_positions`` the 2-D interference flag over that many positions."""
     if not 1 <= len(varies) <= 2:
         raise DesignError("", "give one or two --vary options")
     grids = np.meshgrid(*[v.values for v in varies], indexing="ij")
     points = [tuple(g.ravel()[i] for g in grids) for i in range(grids[0].size)]
-    jobs = [(design.values, {v.key: _cast(design, v.key, x) for v, x in zip(varies, p)})
-            for p in points]
+    jobs = [(design.values, {v.key: _cast(design, v.key, x) for v, x in zip(varies, p)},
+             check_positions) for p in points]
     workers = workers or os.cpu_count() or 1
     if workers == 1 or len(jobs) < 4:
         it = map(_evaluate, jobs)
@@ -185,3 +196,31 @@ def plot_sweep(rows, varies, path):
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+TOOTH_KEYS = ("ha", "hf", "hl", "s", "rho_a", "rho_f", "zeta_deg")
+SENS_METRICS = ("engagement_end_deg", "ingression_start_deg", "ingression_end_deg", "gap_deg",
+                "union_width_deg")
+
+
+def sensitivity(design: Design, rel_step: float = 0.02, keys=None) -> dict:
+    """Local sensitivity: central finite differences of the domain ends and the gap with respect
+    to each tooth coefficient (step ``rel_step`` of its value, at least 0.01).  Returns
+    ``{key: {metric: derivative}}``; NaN where a zone vanishes on either side."""
+    from .solver import solve
+    if design.profile_type != "double-circular-arc":
+        raise DesignError("flexspline.tooth.profile", "sensitivity is for the double-circular-arc "
+                          "coefficients")
+    keys = keys or [f"flexspline.tooth.{k}" for k in TOOTH_KEYS]
+    out = {}
+    for key in keys:
+        x = design[key]
+        h = max(abs(x) * rel_step, 0.01)
+        try:
+            up = metrics(solve(design.with_values({key: x + h})))
+            dn = metrics(solve(design.with_values({key: x - h})))
+        except DesignError as exc:
+            out[key] = {m: float("nan") for m in SENS_METRICS} | {"error": str(exc)}
+            continue
+        out[key] = {m: (up[m] - dn[m]) / (2 * h) for m in SENS_METRICS} | {"step": h}
+    return out

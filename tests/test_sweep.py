@@ -64,3 +64,23 @@ def test_sweep_command(tmp_path):
     bad = subprocess.run([str(exe), "sweep", "--vary", "zeta_deg=5:60:3", "-o", str(tmp_path / "b")],
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "zeta_deg" in bad.stderr and not (tmp_path / "b").exists()
+
+
+def test_interference_flag_in_sweep():
+    pytest.importorskip("manifold3d")
+    rows = run_sweep(D, [parse_vary(D, "clearance_coeff=0.2:0.3:2")], workers=1, check_positions=4)
+    assert all(r["interfering"] is False for r in rows)
+    assert all(r["max_overlap_depth_mm"] < 1e-3 for r in rows)
+
+
+def test_sensitivity_table_matches_finite_differences():
+    from hdcad.sweep import sensitivity
+    key = "flexspline.tooth.zeta_deg"
+    d = D.with_values({key: 11.1})       # the engagement zone's end moves smoothly here
+    tab = sensitivity(d, keys=[key])[key]
+    assert tab["step"] == pytest.approx(0.222)
+    h = 0.3
+    up = metrics(hdcad.solve(d.with_values({key: 11.1 + h})))["engagement_end_deg"]
+    dn = metrics(hdcad.solve(d.with_values({key: 11.1 - h})))["engagement_end_deg"]
+    assert tab["engagement_end_deg"] < -1.0            # a steeper tangent shortens it
+    assert tab["engagement_end_deg"] == pytest.approx((up - dn) / (2 * h), rel=0.2)
