@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import build123d as bd
-import numpy as np
 
 from .dimensions import PartGeometry, part_geometry
 
