@@ -208,20 +208,26 @@ def cmd_templates(args) -> int:
     return 0
 
 
+def _design_args(parser, template=True):
+    """The design source every subcommand takes: a file, or (with ``template``) a template."""
+    parser.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    if template:
+        parser.add_argument("--template", help="a template by name instead (see: hdcad templates)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hdcad", description="Double-circular-arc harmonic drive design: "
                                 "conjugate teeth and solids.")
     p.add_argument("--version", action="version", version=f"hdcad {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("solve", help="solve the meshing: domains, gap, CS profile, plots")
-    s.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
+    _design_args(s, template=False)
     s.add_argument("-o", "--output", default="out", help="output folder (default: out)")
     s.add_argument("--json", action="store_true", help="print solution.json to stdout, write nothing")
     s.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     s.set_defaults(func=cmd_solve)
     c = sub.add_parser("check", help="interference of the deformed assembly (every tooth, manifold3d)")
-    c.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
-    c.add_argument("--template", help="check a template by name (see: hdcad templates)")
+    _design_args(c)
     c.add_argument("-n", "--positions", type=int, default=64, help="wave-generator positions (64)")
     c.add_argument("--span", choices=("pitch", "turn"), default="pitch",
                    help="positions over one tooth-passing period (default) or a full WG turn")
@@ -235,15 +241,13 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     c.set_defaults(func=cmd_check)
     b = sub.add_parser("build", help="solids: STEP, STL/3MF, DXF of every part and the assembly")
-    b.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
-    b.add_argument("--template", help="build a template by name (see: hdcad templates)")
+    _design_args(b)
     b.add_argument("-o", "--output", default="out", help="output folder (default: out)")
     b.add_argument("--format", default="step,stl,3mf,dxf", help="comma separated: step,stl,3mf,dxf")
     b.add_argument("--no-plots", action="store_true", help="skip the solver's PNG plots")
     b.set_defaults(func=cmd_build)
     w = sub.add_parser("sweep", help="vary one or two design keys on a grid (parallel)")
-    w.add_argument("design", nargs="?", help="design file (TOML); default: the built-in design")
-    w.add_argument("--template", help="start from a template by name")
+    _design_args(w)
     w.add_argument("--vary", action="append", default=[], metavar="KEY=START:STOP:COUNT",
                    help="a design key (dotted or unique short name) and its grid; once or twice")
     w.add_argument("-o", "--output", default="out", help="output folder for sweep.csv / sweep.png")

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .progress import progress as progress_bar
 from .outlines import (ccw, circle_points, cs_pitch_outline, deformed_teeth,
                        involute_cs_pitch_outline, resample, ring_from_pitch)
 
@@ -218,7 +219,7 @@ def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
     period = _span(sol, span)
     phis = np.arange(positions) * period / positions
     results = []
-    for phi0 in _progress(phis, progress, "interference"):
+    for phi0 in progress_bar(phis, progress, "interference", "pos"):
         results.append(ch.position(float(phi0)))
     depth = max(p.max_depth for p in results)
     area = max(p.overlap_area for p in results)
@@ -230,16 +231,6 @@ def _span(sol, span):
     frame the flexspline passes z2/z1 of a turn while the WG turns once)."""
     d = sol.design
     return 2 * math.pi / d.z1 if span == "pitch" else 2 * math.pi * d.z2 / d.z1
-
-
-def _progress(items, enabled, desc):
-    if not enabled:
-        return items
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        return items
-    return tqdm(items, desc=desc, unit="pos", leave=False)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -345,7 +336,7 @@ def check_3d(sol, positions: int = 64, span: str = "pitch", slices: int = 4, pro
     period = _span(sol, span)
     phis = np.arange(positions) * period / positions
     vols, teeth = [], []
-    for phi0 in _progress(phis, progress, "3-D interference"):
+    for phi0 in progress_bar(phis, progress, "3-D interference", "pos"):
         v, t = ch.position(float(phi0))
         vols.append(v)
         teeth.append(t)

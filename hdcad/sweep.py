@@ -18,6 +18,7 @@ import numpy as np
 
 from .design import Design
 from .errors import DesignError
+from .progress import progress as progress_bar
 
 METRICS = ("engagement_start_deg", "engagement_end_deg", "ingression_start_deg",
            "ingression_end_deg", "gap_deg", "union_width_deg", "teeth_in_contact",
@@ -131,22 +132,12 @@ def run_sweep(design: Design, varies: list[Vary], workers: int | None = None,
     workers = workers or os.cpu_count() or 1
     if workers == 1 or len(jobs) < 4:
         it = map(_evaluate, jobs)
-        results = list(_bar(it, len(jobs), progress))
+        results = list(progress_bar(it, progress, "sweep", "pt", len(jobs)))
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(_bar(pool.map(_evaluate, jobs, chunksize=max(1, len(jobs) // (8 * workers))),
-                                len(jobs), progress))
+            it = pool.map(_evaluate, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
+            results = list(progress_bar(it, progress, "sweep", "pt", len(jobs)))
     return [{**{v.key: x for v, x in zip(varies, p)}, **r} for p, r in zip(points, results)]
-
-
-def _bar(it, total, enabled):
-    if not enabled:
-        return it
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        return it
-    return tqdm(it, total=total, desc="sweep", unit="pt", leave=False)
 
 
 def write_csv(rows, path):

@@ -83,3 +83,11 @@ def test_sensitivity_table_matches_finite_differences():
     dn = metrics(hdcad.solve(d.with_values({key: 11.1 - h})))["engagement_end_deg"]
     assert tab["engagement_end_deg"] < -1.0            # a steeper tangent shortens it
     assert tab["engagement_end_deg"] == pytest.approx((up - dn) / (2 * h), rel=0.2)
+
+
+def test_long_work_shows_a_progress_bar(tmp_path):
+    exe = Path(sys.executable).with_name("hdcad")
+    proc = subprocess.run([str(exe), "sweep", "--vary", "zeta_deg=9:11:4", "--workers", "1",
+                           "--no-plots", "-o", str(tmp_path / "o")], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0 and "sweep" in proc.stderr and "4/4" in proc.stderr
