@@ -5,7 +5,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench install clean
+.PHONY: demo test bench install clean freecad-install
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,6 +24,19 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_solve.py
 	$(PY) benchmarks/bench_solids.py
+	-$(PY) benchmarks/bench_freecad.py
+
+# FreeCAD: link this folder (the Addon Manager's layout: package.xml at the top, workbench in
+# freecad_workbench/, the hdcad solver beside it) into FreeCAD's Mod folder, and put manifold3d
+# (for the interference check) where FreeCAD looks for extra Python packages.  FreeCAD 0.20+ on
+# Linux keeps user data in ~/.local/share/FreeCAD; override FREECAD_DATA for other layouts.
+FREECAD_DATA ?= $(HOME)/.local/share/FreeCAD
+freecad-install:
+	mkdir -p "$(FREECAD_DATA)/Mod"
+	ln -sfn "$(CURDIR)" "$(FREECAD_DATA)/Mod/HarmonicDrive"
+	$(PYTHON) -m pip install --quiet --disable-pip-version-check --no-deps --only-binary=:all: \
+	    --upgrade --target "$(FREECAD_DATA)/AdditionalPythonPackages" manifold3d==3.5.5
+	@echo "Harmonic Drive workbench linked into $(FREECAD_DATA)/Mod/HarmonicDrive; restart FreeCAD"
 
 clean:
 	rm -rf $(VENV) out build *.egg-info .pytest_cache

@@ -1,0 +1,219 @@
+"""GUI commands of the Harmonic Drive workbench (thin: the work is in :mod:`.features`)."""
+
+from __future__ import annotations
+
+import FreeCAD as App
+import FreeCADGui as Gui
+
+from hdcad.errors import DesignError
+
+from . import features as F
+
+TOOLBAR = ["HarmonicDrive_CreateSet", "HarmonicDrive_FromTemplate", "HarmonicDrive_LoadDesign",
+           "HarmonicDrive_ExportDesign", "HarmonicDrive_ToggleDeformed",
+           "HarmonicDrive_CheckInterference", "HarmonicDrive_ShowDomains"]
+MENU = TOOLBAR
+
+
+def _active_body():
+    try:
+        view = Gui.ActiveDocument.ActiveView
+        return view.getActiveObject("pdbody")
+    except Exception:
+        return None
+
+
+def _selected_design():
+    """The design object of the selection, else the only one in the active document."""
+    for obj in Gui.Selection.getSelection():
+        if isinstance(getattr(obj, "Proxy", None), F.DesignFeature):
+            return obj
+        link = getattr(obj, "Design", None)
+        if link is not None:
+            return link
+    doc = App.ActiveDocument
+    found = F.find_design_objects(doc) if doc else []
+    return found[0] if len(found) == 1 else None
+
+
+def _need_design():
+    obj = _selected_design()
+    if obj is None:
+        App.Console.PrintError("Harmonic drive: select a harmonic-drive design object (or one of its "
+                               "parts) first\n")
+    return obj
+
+
+def _fit():
+    try:
+        Gui.ActiveDocument.ActiveView.viewIsometric()
+        Gui.SendMsgToActiveView("ViewFit")
+    except Exception:
+        pass
+
+
+def _new_set(design=None):
+    doc = App.ActiveDocument or App.newDocument("HarmonicDrive")
+    doc.openTransaction("Create harmonic drive")
+    try:
+        objs = F.make_set(doc, design, body=_active_body())
+    finally:
+        doc.commitTransaction()
+    App.Console.PrintMessage(F.domains_text(objs["design"]) + "\n")
+    _fit()
+    return objs
+
+
+class _Command:
+    icon = "HarmonicDrive.svg"
+    menu = ""
+    tip = ""
+    needs_document = False
+
+    def GetResources(self):
+        return {"Pixmap": F.icon_path(self.icon), "MenuText": self.menu, "ToolTip": self.tip}
+
+    def IsActive(self):
+        return App.ActiveDocument is not None if self.needs_document else True
+
+
+class CreateSet(_Command):
+    icon = "HarmonicDrive.svg"
+    menu = "Harmonic drive set"
+    tip = ("Create a parametric harmonic drive: design object, DCA flexspline, conjugate circular "
+           "spline and wave generator (inside the active Body as PartDesign features)")
+
+    def Activated(self):
+        _new_set()
+
+
+class FromTemplate(_Command):
+    icon = "HarmonicDriveLoad.svg"
+    menu = "Harmonic drive from template..."
+    tip = "Create a harmonic drive set from one of hdcad's design templates"
+
+    def Activated(self):
+        from PySide import QtGui
+        from hdcad.templates import list_templates
+        items = [f"{name} -- {summary}" for name, summary in list_templates()]
+        item, ok = QtGui.QInputDialog.getItem(Gui.getMainWindow(), "Harmonic drive template",
+                                              "Template:", items, 0, False)
+        if ok and item:
+            try:
+                _new_set(F.load_design(template=item.split(" -- ")[0]))
+            except DesignError as exc:
+                App.Console.PrintError(f"Harmonic drive template: {exc}\n")
+
+
+class LoadDesign(_Command):
+    icon = "HarmonicDriveLoad.svg"
+    menu = "Load design file..."
+    tip = ("Load an hdcad design (TOML): into the selected harmonic drive, or as a new set when "
+           "none is selected")
+
+    def Activated(self):
+        from PySide import QtGui
+        path, _ = QtGui.QFileDialog.getOpenFileName(Gui.getMainWindow(), "hdcad design", "",
+                                                    "hdcad design (*.toml)")
+        if not path:
+            return
+        try:
+            design = F.load_design(path)
+        except DesignError as exc:
+            App.Console.PrintError(f"Harmonic drive: {exc}\n")
+            return
+        obj = _selected_design()
+        if obj is None:
+            _new_set(design)
+        else:
+            F.apply_design(obj, design)
+
+
+class ExportDesign(_Command):
+    icon = "HarmonicDriveExport.svg"
+    menu = "Export design file..."
+    tip = "Write the selected harmonic drive's design as an hdcad TOML file"
+    needs_document = True
+
+    def Activated(self):
+        obj = _need_design()
+        if obj is None:
+            return
+        from PySide import QtGui
+        path, _ = QtGui.QFileDialog.getSaveFileName(Gui.getMainWindow(), "hdcad design",
+                                                    f"{obj.Label}.toml", "hdcad design (*.toml)")
+        if not path:
+            return
+        try:
+            F.export_design(obj, path)
+            App.Console.PrintMessage(f"Harmonic drive: wrote {path}\n")
+        except (DesignError, OSError) as exc:
+            App.Console.PrintError(f"Harmonic drive: {exc}\n")
+
+
+class ToggleDeformed(_Command):
+    icon = "HarmonicDriveDeformed.svg"
+    menu = "Show deformed flexspline"
+    tip = ("Toggle the flexspline between its machined shape and the toothed rim deformed by the "
+           "wave generator at the design's WaveGeneratorAngle")
+    needs_document = True
+
+    def Activated(self):
+        obj = _need_design()
+        if obj is None:
+            return
+        for part in obj.InList:
+            if getattr(part, "Role", "") == "flexspline":
+                part.ShowDeformed = not part.ShowDeformed
+        obj.Document.recompute()
+
+
+class CheckInterference(_Command):
+    icon = "HarmonicDriveCheck.svg"
+    menu = "Interference check"
+    tip = ("Run hdcad's 2-D interference check over the deformed assembly (every tooth, 32 wave-"
+           "generator positions) and show the result in the Report view")
+    needs_document = True
+
+    def Activated(self):
+        obj = _need_design()
+        if obj is None:
+            return
+        try:
+            bad, text = F.check_text(obj)
+        except DesignError as exc:
+            App.Console.PrintError(F.describe_error(obj, exc) + "\n")
+            return
+        (App.Console.PrintWarning if bad else App.Console.PrintMessage)(text + "\n")
+
+
+class ShowDomains(_Command):
+    icon = "HarmonicDriveDomains.svg"
+    menu = "Conjugate domains"
+    tip = ("Print the conjugate domains (engagement and ingression zones, gap, teeth in contact, "
+           "junction) in the Report view and draw them on the circular spline")
+    needs_document = True
+
+    def Activated(self):
+        obj = _need_design()
+        if obj is None:
+            return
+        try:
+            App.Console.PrintMessage(F.domains_text(obj) + "\n")
+        except DesignError as exc:
+            App.Console.PrintError(F.describe_error(obj, exc) + "\n")
+            return
+        if not any(getattr(o, "Zone", None) for o in obj.InList):
+            F.make_domains(obj)
+
+
+COMMANDS = {"HarmonicDrive_CreateSet": CreateSet, "HarmonicDrive_FromTemplate": FromTemplate,
+            "HarmonicDrive_LoadDesign": LoadDesign, "HarmonicDrive_ExportDesign": ExportDesign,
+            "HarmonicDrive_ToggleDeformed": ToggleDeformed,
+            "HarmonicDrive_CheckInterference": CheckInterference,
+            "HarmonicDrive_ShowDomains": ShowDomains}
+
+
+def register():
+    for name, cls in COMMANDS.items():
+        Gui.addCommand(name, cls())

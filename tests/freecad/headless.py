@@ -1,0 +1,150 @@
+"""Run by tests/test_freecad.py inside ``freecadcmd`` (FreeCAD's own Python, numpy 1.24):
+exercises the workbench's document objects and writes what it saw as JSON to $HD_RESULT."""
+import json
+import os
+import sys
+import tempfile
+import time
+import traceback
+
+import FreeCAD as App
+
+res = {"python": sys.version, "steps": []}
+
+
+def vol(obj):
+    return float(obj.Shape.Volume)
+
+
+def solids(obj):
+    return [float(s.Volume) for s in obj.Shape.Solids]
+
+
+try:
+    import numpy
+    import scipy
+    res["numpy"], res["scipy"] = numpy.__version__, scipy.__version__
+    from hdcad_workbench import features as F
+    from hdcad import freecad_parts as fp
+    from hdcad.design import design_from_dict, load_design
+
+    doc = App.newDocument("headless")
+    t = time.perf_counter()
+    objs = F.make_set(doc)
+    res["create_s"] = time.perf_counter() - t
+    d = objs["design"]
+    res["types"] = {k: o.TypeId for k, o in objs.items()}
+    res["valid"] = {k: o.Shape.isValid() for k, o in objs.items() if k != "design"}
+    res["volumes"] = {k: solids(o) for k, o in objs.items() if k != "design"}
+    res["status"] = d.Status
+    res["zones"] = [d.EngagementZone, d.IngressionZone, float(d.ZoneGap.Value), d.TeethInContact]
+    res["groups"] = {p: d.getGroupOfProperty(p) for p in ("Module", "FlexsplineTeeth", "TangentInclination",
+                                                         "DeformationCoefficient", "KinematicModel",
+                                                         "BodyStyle", "FaceWidth", "RootClearanceCoefficient")}
+    res["type_of"] = {p: d.getTypeIdOfProperty(p) for p in ("Module", "TangentInclination", "FlexsplineTeeth",
+                                                            "AddendumCoefficient", "WaveGeneratorType")}
+    res["tooltip_zeta"] = d.getDocumentationOfProperty("TangentInclination")
+
+    # one property change -> recompute
+    cs_before = vol(objs["circular spline"])
+    t = time.perf_counter()
+    d.TangentInclination = 10.3
+    doc.recompute()
+    res["recompute_s"] = time.perf_counter() - t
+    res["after_change"] = {"zone": d.EngagementZone, "cs_volume": vol(objs["circular spline"]),
+                           "cs_before": cs_before, "valid": objs["circular spline"].Shape.isValid(),
+                           "status": d.Status}
+
+    # an invalid value: message, last valid shapes kept
+    kept = {k: vol(o) for k, o in objs.items() if k != "design"}
+    d.CircularSplineTeeth = 161
+    doc.recompute()
+    res["invalid"] = {"status": d.Status, "kept": kept == {k: vol(o) for k, o in objs.items() if k != "design"}}
+    d.CircularSplineTeeth = 162
+    doc.recompute()
+    res["invalid"]["status_after_fix"] = d.Status
+    sys.stdout.flush()
+
+    # an impossible body (caught by the part dimensions) is refused the same way
+    d.WallThickness = 5.0
+    doc.recompute()
+    res["invalid_wall"] = d.Status
+    d.WallThickness = 0.0
+    doc.recompute()
+
+    # save, reopen, recompute
+    path = os.path.join(tempfile.mkdtemp(), "hd.FCStd")
+    doc.saveAs(path)
+    App.closeDocument(doc.Name)
+    doc = App.openDocument(path)
+    d = doc.getObject("HarmonicDrive")
+    res["reopened"] = {"objects": [o.Name for o in doc.Objects], "zeta": float(d.TangentInclination.Value),
+                       "proxy": type(d.Proxy).__name__,
+                       "roles": [getattr(o, "Role", "") for o in doc.Objects]}
+    for o in doc.Objects:
+        o.touch()
+    t = time.perf_counter()
+    doc.recompute()
+    res["reopened"]["recompute_s"] = time.perf_counter() - t
+    res["reopened"]["valid"] = [o.Shape.isValid() for o in doc.Objects if hasattr(o, "Shape") and o.Name != "HarmonicDrive"]
+    res["reopened"]["cs_volume"] = vol(doc.getObject("CircularSpline"))
+    d.FaceWidth = 11.0
+    doc.recompute()
+    res["reopened"]["fs_volume_after_face_change"] = vol(doc.getObject("Flexspline"))
+
+    # deformed flexspline at a wave-generator angle
+    fs = doc.getObject("Flexspline")
+    sol, g = d.Proxy.state(d)
+    rim = fp._prism(fp._face([fp.toothed_wire(g.fs_pitch_pieces, g.z1), fp._circle(g.rim_inner_radius)]),
+                    *g.teeth_z[:1], g.teeth_z[1] - g.teeth_z[0])
+    d.WaveGeneratorAngle = 7.0
+    fs.ShowDeformed = True
+    doc.recompute()
+    res["deformed"] = {"valid": fs.Shape.isValid(), "volume": vol(fs), "rim_volume": float(rim.Volume),
+                       "bbox": [fs.Shape.BoundBox.XLength, fs.Shape.BoundBox.YLength],
+                       "wg_rotated": doc.getObject("WaveGenerator").Shape.isValid()}
+
+    # tooth profile swap
+    d.ToothProfile = "involute"
+    doc.recompute()
+    res["involute"] = {"has_pressure": "PressureAngle" in d.PropertiesList,
+                       "has_zeta": "TangentInclination" in d.PropertiesList,
+                       "status": d.Status, "valid": doc.getObject("CircularSpline").Shape.isValid()}
+
+    # template -> design object -> TOML -> design
+    tpl = F.load_design(template="printable-m1-ratio30")
+    F.apply_design(d, tpl)
+    out = os.path.join(tempfile.mkdtemp(), "exported.toml")
+    F.export_design(d, out)
+    back = load_design(out)
+    res["template_roundtrip"] = back.values == tpl.values
+    res["template_status"] = d.Status
+    res["template_fs_valid"] = fs.Shape.isValid()
+    try:
+        F.load_design(template="no-such-template")
+        res["bad_template"] = "accepted"
+    except Exception as exc:
+        res["bad_template"] = str(exc)
+
+    # interference check and conjugate domains, as the commands run them
+    doc2 = App.newDocument("check")
+    objs2 = F.make_set(doc2)
+    bad, text = F.check_text(objs2["design"], positions=8)
+    res["check"] = {"interfering": bad, "text": text}
+    dom = F.make_domains(objs2["design"])
+    res["domains"] = {k: len(o.Shape.Faces) for k, o in dom.items()}
+    res["domains_text"] = F.domains_text(objs2["design"])
+
+    # inside an active PartDesign Body
+    doc3 = App.newDocument("body")
+    body = doc3.addObject("PartDesign::Body", "Body")
+    objs3 = F.make_set(doc3, design_from_dict({"flexspline": {"style": "ring"}}), body=body)
+    res["body"] = {k: [o.TypeId, o.Shape.isValid() if k != "design" else None,
+                       o.getParentGeoFeatureGroup().Name if k != "design" and o.getParentGeoFeatureGroup() else None]
+                   for k, o in objs3.items()}
+    res["ok"] = True
+except Exception:
+    res["error"] = traceback.format_exc()
+
+with open(os.environ["HD_RESULT"], "w") as fh:
+    json.dump(res, fh, indent=1)
