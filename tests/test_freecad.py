@@ -149,6 +149,15 @@ def test_deformed_flexspline(headless):
     assert d["bbox"][1] - d["bbox"][0] == pytest.approx(2.0, abs=0.1)
 
 
+def test_deformed_teeth_mesh_with_the_circular_spline(headless):
+    """FreeCAD's own 2-D boolean of the deformed flexspline (wave generator at 0.6 deg) and the
+    circular spline: the conjugate teeth only touch (overlap of the order of the solver's contact
+    tolerance, summed over ~19 teeth in contact), a 20 % larger deformation cuts into the CS."""
+    o = headless["overlap_mm2"]
+    assert o["on_design"] < 2e-4
+    assert o["w0_plus_20"] > 0.1
+
+
 def test_profile_swap_template_and_export(headless):
     inv = headless["involute"]
     assert inv["has_pressure"] and not inv["has_zeta"] and inv["status"] == "ok" and inv["valid"]

@@ -94,6 +94,7 @@ try:
 
     # deformed flexspline at a wave-generator angle
     fs = doc.getObject("Flexspline")
+    from hdcad.dimensions import part_geometry
     sol, g = d.Proxy.state(d)
     rim = fp._prism(fp._face([fp.toothed_wire(g.fs_pitch_pieces, g.z1), fp._circle(g.rim_inner_radius)]),
                     *g.teeth_z[:1], g.teeth_z[1] - g.teeth_z[0])
@@ -103,6 +104,22 @@ try:
     res["deformed"] = {"valid": fs.Shape.isValid(), "volume": vol(fs), "rim_volume": float(rim.Volume),
                        "bbox": [fs.Shape.BoundBox.XLength, fs.Shape.BoundBox.YLength],
                        "wg_rotated": doc.getObject("WaveGenerator").Shape.isValid()}
+
+    # the deformed teeth against the circular spline, with FreeCAD's own booleans (2-D faces at
+    # a non-trivial wave-generator angle): conjugate teeth touch, a 20 % larger w0 overlaps
+    import copy
+    import Part
+    from hdcad.solver import solve
+    ring_sol = solve(design_from_dict({"flexspline": {"style": "ring"}}))
+    ring_g = part_geometry(ring_sol)
+    cs_face = fp._face([fp._circle(ring_g.cs_outer_radius), fp.toothed_wire(ring_g.cs_pitch_pieces, ring_g.z2)])
+    over = {}
+    big = copy.copy(ring_sol)
+    big.kinematics = solve(ring_sol.design.with_values({"wave_generator.w0_coeff": 1.2})).kinematics
+    for name, s_, ang in (("on_design", ring_sol, 0.6), ("w0_plus_20", big, 0.6)):
+        wire = Part.Wire([fp._edge(p) for p in fp.deformed_ring_pieces(s_, ring_g, ang)])
+        over[name] = float(fp._face([wire]).common(cs_face).Area)
+    res["overlap_mm2"] = over
 
     # tooth profile swap
     d.ToothProfile = "involute"
