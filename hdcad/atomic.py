@@ -48,3 +48,21 @@ class OutputSet:
         finally:
             shutil.rmtree(self._tmp, ignore_errors=True)
         return False
+
+
+def write_file_atomic(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file beside it (complete or not at all)."""
+    path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"output path {path} is a folder; give a file name")
+    parent = path.parent if path.parent != Path("") else Path(".")
+    parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".hdcad-", dir=parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path

@@ -187,17 +187,60 @@ def cmd_sweep(args) -> int:
     varies = [parse_vary(design, v) for v in args.vary]
     if not 1 <= len(varies) <= 2:
         raise DesignError("", "give one or two --vary KEY=START:STOP:COUNT")
+    if args.parquet:
+        import importlib.util
+        if importlib.util.find_spec("pyarrow") is None:
+            raise DesignError("", "--parquet needs pyarrow: pip install -e '.[explore]'")
     rows = run_sweep(design, varies, args.workers, progress=not args.quiet,
-                     check_positions=args.check)
+                     check_positions=args.check, scheduler=args.scheduler)
     from .atomic import OutputSet
     with OutputSet(args.output) as out:
         write_csv(rows, out.path("sweep.csv"))
+        if args.parquet:
+            from .sweep import write_parquet
+            write_parquet(rows, out.path("sweep.parquet"))
         if not args.no_plots:
             plot_sweep(rows, varies, out.path("sweep.png"))
     bad = sum(1 for r in rows if r["error"])
     print(f"hdcad sweep: {len(rows)} points over {', '.join(v.key for v in varies)}"
           + (f" ({bad} impossible designs, see the error column)" if bad else ""))
     print("wrote: " + ", ".join(str(p) for p in out.written))
+    return 0
+
+
+def cmd_optimize(args) -> int:
+    design = _load(args.design, args.template)
+    from .optimize import Limits, optimize, parse_objective, parse_param, table
+    weights = parse_objective(args.objective)
+    params = [parse_param(design, p) for p in args.param] or None
+    for name, value, lo in (("--max-junction-deg", args.max_junction_deg, 0.0),
+                            ("--min-tip-land", args.min_tip_land, 0.0),
+                            ("--min-root-thickness", args.min_root_thickness, 0.0),
+                            ("--min-clearance", args.min_clearance, 0.0)):
+        if not (math.isfinite(value) and value >= lo):
+            raise DesignError("", f"{name} = {value:g} must be finite and >= {lo:g}")
+    if not 1 <= args.maxiter <= 10000 or not 2 <= args.popsize <= 200:
+        raise DesignError("", "--maxiter must lie in [1, 10000] and --popsize in [2, 200]")
+    if not 1 <= args.check_positions <= 64:
+        raise DesignError("", f"--check-positions = {args.check_positions} must lie in [1, 64]")
+    limits = Limits(args.max_junction_deg, args.min_tip_land, args.min_root_thickness,
+                    args.min_clearance, args.check_positions)
+    from pathlib import Path
+    if Path(args.output).is_dir():
+        raise DesignError("", f"-o {args.output} is a folder; give the optimised design's file name")
+    result = optimize(design, params, weights, limits, seed=args.seed, maxiter=args.maxiter,
+                      popsize=args.popsize, workers=args.workers, progress=not args.quiet)
+    text = table(result)
+    header = "\n".join(f"# {line}" for line in (
+        [f"hdcad optimize: objective {', '.join(f'{k}={v:g}' for k, v in weights.items())}; seed "
+         f"{args.seed}; {result.evaluations} evaluations in {result.seconds:.1f} s", ""]
+        + text.splitlines() + result.notes)) + "\n\n"
+    from .atomic import write_file_atomic
+    path = write_file_atomic(args.output, header + result.after.to_toml())
+    print(text)
+    for note in result.notes:
+        print(f"note: {note}")
+    print(f"{result.evaluations} evaluations in {result.seconds:.1f} s; wrote: {path}")
     return 0
 
 
@@ -252,6 +295,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a design key (dotted or unique short name) and its grid; once or twice")
     w.add_argument("-o", "--output", default="out", help="output folder for sweep.csv / sweep.png")
     w.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    w.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the points on an existing Dask cluster (e.g. tcp://host:8786)")
+    w.add_argument("--parquet", action="store_true", help="also write sweep.parquet")
     w.add_argument("--check", type=int, default=0, metavar="N",
                    help="add the 2-D interference flag, checked at N positions per point")
     w.add_argument("--sensitivity", action="store_true",
@@ -259,6 +305,31 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--no-plots", action="store_true")
     w.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     w.set_defaults(func=cmd_sweep)
+    o = sub.add_parser("optimize", help="choose tooth coefficients for continuous conjugate engagement")
+    _design_args(o)
+    o.add_argument("-o", "--output", required=True, help="file for the optimised design (TOML)")
+    o.add_argument("--objective", default=None,
+                   help="gap, union, engagement, contact or weights (default "
+                   "gap=1,engagement=1,union=0.05: per degree of gap, engagement-zone and union width)")
+    o.add_argument("--param", action="append", default=[], metavar="KEY=LO:HI",
+                   help="a key to vary and its bounds (default: zeta_deg 6:16, hl 0:0.4, rho_a "
+                   "and rho_f 0.8:1.6)")
+    o.add_argument("--seed", type=int, default=0, help="random seed (reproducible results)")
+    o.add_argument("--maxiter", type=int, default=25, help="differential-evolution generations (25)")
+    o.add_argument("--popsize", type=int, default=8, help="population per parameter (8)")
+    o.add_argument("--workers", type=int, default=None, help="processes (default: every core)")
+    o.add_argument("--max-junction-deg", type=float, default=2.0,
+                   help="largest tangent jump at a CS junction (2 deg)")
+    o.add_argument("--min-tip-land", type=float, default=0.1,
+                   help="smallest top land of FS and CS teeth, in modules (0.1)")
+    o.add_argument("--min-root-thickness", type=float, default=1.0,
+                   help="smallest FS/CS tooth thickness at the working depth's ends, modules (1.0)")
+    o.add_argument("--min-clearance", type=float, default=0.1,
+                   help="smallest radial clearance deformed FS tip to CS root, modules (0.1)")
+    o.add_argument("--check-positions", type=int, default=2,
+                   help="wave-generator positions of the interference constraint (2)")
+    o.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    o.set_defaults(func=cmd_optimize)
     t = sub.add_parser("templates", help="list the design templates")
     t.set_defaults(func=cmd_templates)
     return p
@@ -276,7 +347,7 @@ def main(argv=None) -> int:
         print(f"hdcad: error: {exc.name or exc} is not installed; install the CAD extras: "
               "pip install -e '.[cad]'", file=sys.stderr)
         return 2
-    except (NotADirectoryError, PermissionError) as exc:
+    except (NotADirectoryError, IsADirectoryError, PermissionError) as exc:
         print(f"hdcad: error: {exc}", file=sys.stderr)
         return 2
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from .progress import progress as progress_bar
 from .outlines import (ccw, circle_points, cs_pitch_outline, deformed_teeth,
-                       involute_cs_pitch_outline, resample, ring_from_pitch)
+                       involute_cs_pitch_outline, resample, ring_from_pitch, rotate)
 
 DEPTH_TOL_MM = 1e-3     # overlap deeper than this is interference
 CONTACT_TOL_COEFF = 4e-5   # a loaded flank closer than this (x module) to the CS is in contact
@@ -224,6 +224,133 @@ def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
     depth = max(p.max_depth for p in results)
     area = max(p.overlap_area for p in results)
     return CheckResult(results, depth > DEPTH_TOL_MM, depth, area, "2d")
+
+
+def _decimated(outline, spacing: float, corner_deg: float = 0.5):
+    """Points of a densely sampled outline about ``spacing`` apart along it, plus its corners
+    (turning by more than ``corner_deg``) and both ends: vectorised, for the quick check (a chord
+    of 0.02 m on an arc of radius 0.5 m strays 1e-4 m from it: 0.05 um at m = 0.5 mm)."""
+    d = np.diff(outline, axis=0)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(d[:, 0], d[:, 1]))])
+    cell = np.floor(s / spacing)
+    keep = np.concatenate([[True], cell[1:] != cell[:-1]])
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs(np.angle(np.exp(1j * np.diff(ang))))
+    keep[1:-1] |= turn > math.radians(corner_deg)
+    keep[-1] = True
+    return outline[keep]
+
+
+class QuickChecker:
+    """Overlap-only 2-D check for sweeps and optimisation (the interference flag and depth of
+    :func:`check_2d`, without clearance and backlash).  Every tooth is deformed; those with no
+    point within ``0.002 m`` of the CS space (read as the polar graph r(theta) it is) are dropped,
+    and only the CS tooth spaces around the rest are built and intersected with manifold3d."""
+
+    def __init__(self, sol, kinematics=None):
+        self.sol = sol
+        self.kin = kinematics or sol.kinematics
+        d = sol.design
+        self.z1, self.z2 = d.z1, d.z2
+        if d["circular_spline.profile"] == "involute":
+            pitch = cs_outline_pitch(sol)
+        else:
+            pitch = _decimated(sol.cs_outline, spacing=0.02 * d.module)
+        self.pitch = pitch
+        # the CS space as a polar graph r(theta) (the synthesized outline is one: its angle rises
+        # strictly), for culling: a point inside CS material lies beyond r(theta)
+        dense = sol.cs_outline if d["circular_spline.profile"] != "involute" else pitch
+        th = np.arctan2(dense[:, 0], dense[:, 1])
+        self.polar = (th, np.hypot(*dense.T)) if np.all(np.diff(th) > 0) else None
+        self.margin = 0.002 * d.module
+        self.r_cs_tip = float(np.hypot(*pitch.T).min())
+        self.r_out = sol.cs_root_radius + 2 * d.module
+
+    def _cs_runs(self, spaces):
+        """Contiguous runs of CS space indices (mod z2)."""
+        s = sorted(set(int(j) % self.z2 for j in spaces))
+        if len(s) >= self.z2:
+            return [list(range(self.z2))]
+        runs, cur = [], [s[0]]
+        for j in s[1:]:
+            if j == cur[-1] + 1:
+                cur.append(j)
+            else:
+                runs.append(cur)
+                cur = [j]
+        runs.append(cur)
+        if len(runs) > 1 and runs[0][0] == 0 and runs[-1][-1] == self.z2 - 1:
+            runs[0] = [j - self.z2 for j in runs.pop()] + runs[0]     # consecutive across 0
+        return runs
+
+    def _cs_section(self, spaces):
+        m3 = _m3()
+        step = 2 * math.pi / self.z2
+        polys = []
+        for run in self._cs_runs(spaces):
+            if len(run) == self.z2:
+                return cs_cross_section(self.sol, self.r_out)
+            inner = np.vstack([rotate(self.pitch[:-1] if i < len(run) - 1 else self.pitch, j * step)
+                               for i, j in enumerate(run)])
+            a0 = (run[0] - 0.5) * step
+            a1 = (run[-1] + 0.5) * step
+            a = np.linspace(a1, a0, max(8, 4 * len(run)))
+            outer = self.r_out * np.stack([np.sin(a), np.cos(a)], axis=1)
+            polys.append(ccw(np.vstack([inner, outer])))
+        return m3.CrossSection(polys, m3.FillRule.Positive)
+
+    def candidates(self, phi0: float):
+        """The deformed teeth at ``phi0`` and the indices of those within the cull margin."""
+        teeth = deformed_teeth(self.sol, phi0, self.kin)
+        if self.polar is None:
+            return teeth, np.arange(self.z1)
+        pts = np.stack(teeth)                                   # (z1, n, 2)
+        th = np.arctan2(pts[..., 0], pts[..., 1])
+        step = 2 * math.pi / self.z2
+        rel = th - np.round(th / step) * step
+        pen = np.hypot(pts[..., 0], pts[..., 1]) - np.interp(rel, *self.polar)
+        return teeth, np.nonzero(pen.max(axis=1) > -self.margin)[0]
+
+    def run(self, phis) -> list[tuple[float, float]]:
+        """``(overlap area, max overlap depth)`` at each wave-generator position; the CS spaces
+        around every candidate tooth of every position are built once."""
+        m3 = _m3()
+        cands = [self.candidates(float(p)) for p in phis]
+        step = 2 * math.pi / self.z2
+        spaces = set()
+        for teeth, idx in cands:
+            for i in idx:
+                c = int(round(math.atan2(*teeth[i].mean(axis=0)) / step))
+                spaces.update(range(c - 2, c + 3))
+        cs = self._cs_section(spaces) if spaces else None
+        out = []
+        for teeth, idx in cands:
+            if len(idx) == 0:
+                out.append((0.0, 0.0))
+                continue
+            fs = m3.CrossSection([ccw(teeth[i]) for i in idx], m3.FillRule.Positive)
+            inter = fs ^ cs
+            area = inter.area()
+            depth = 0.0
+            if area > 0:
+                # each overlap piece as its own ring (thin overlaps have no holes): 2 A / P
+                for ring in inter.to_polygons():
+                    nxt = np.roll(ring, -1, axis=0)
+                    a = 0.5 * abs(float(np.sum(ring[:, 0] * nxt[:, 1] - nxt[:, 0] * ring[:, 1])))
+                    perim = float(np.hypot(*(nxt - ring).T).sum())
+                    depth = max(depth, 2 * a / max(perim, 1e-300))
+            out.append((float(area), depth))
+        return out
+
+
+def quick_check(sol, positions: int = 2, kinematics=None) -> tuple[bool, float, float]:
+    """``(interfering, max overlap depth mm, max overlap area mm^2)`` at ``positions``
+    wave-generator positions over one tooth pitch (the positions :func:`check_2d` uses)."""
+    ch = QuickChecker(sol, kinematics)
+    period = _span(sol, "pitch")
+    res = ch.run(np.arange(positions) * period / positions)
+    depth = max(r[1] for r in res)
+    return depth > DEPTH_TOL_MM, depth, max(r[0] for r in res)
 
 
 def _span(sol, span):

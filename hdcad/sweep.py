@@ -108,36 +108,75 @@ def _evaluate(args):
         sol = solve(d)
         out = {**metrics(sol), "error": ""}
         if check_positions:
-            from .interference import check_2d
-            res = check_2d(sol, check_positions)
-            out["interfering"] = bool(res.interfering)
-            out["max_overlap_depth_mm"] = res.max_depth
+            from .interference import quick_check
+            bad, depth, _ = quick_check(sol, check_positions)
+            out["interfering"] = bool(bad)
+            out["max_overlap_depth_mm"] = depth
     except DesignError as exc:
         out = {**{k: float("nan") for k in METRICS}, "error": str(exc)}
         if check_positions:
-            out.update(interfering="", max_overlap_depth_mm=float("nan"))
+            out.update(interfering=None, max_overlap_depth_mm=float("nan"))
     return out
 
 
 def run_sweep(design: Design, varies: list[Vary], workers: int | None = None,
-              progress: bool = False, check_positions: int = 0) -> list[dict]:
+              progress: bool = False, check_positions: int = 0,
+              scheduler: str | None = None) -> list[dict]:
     """Solve every grid point; rows carry the varied values, the metrics and any error, and with
-    ``check_positions`` the 2-D interference flag over that many positions."""
+    ``check_positions`` the 2-D interference flag over that many positions.
+
+    Points run in a process pool on this machine's cores, or with ``scheduler`` (a Dask
+    scheduler address such as ``tcp://10.0.0.5:8786``) on that Dask cluster; its workers need
+    hdcad installed.  Both give the same rows in the same order."""
     if not 1 <= len(varies) <= 2:
         raise DesignError("", "give one or two --vary options")
     grids = np.meshgrid(*[v.values for v in varies], indexing="ij")
     points = [tuple(g.ravel()[i] for g in grids) for i in range(grids[0].size)]
     jobs = [(design.values, {v.key: _cast(design, v.key, x) for v, x in zip(varies, p)},
              check_positions) for p in points]
+    if scheduler:
+        results = _run_dask(jobs, scheduler, progress)
+    else:
+        results = map_points(_evaluate, jobs, workers, progress, "sweep")
+    return [{**{v.key: x for v, x in zip(varies, p)}, **r} for p, r in zip(points, results)]
+
+
+def map_points(fn, jobs, workers=None, progress=False, label="points"):
+    """``[fn(job) for job in jobs]`` in a process pool (in order), with a progress bar."""
     workers = workers or os.cpu_count() or 1
     if workers == 1 or len(jobs) < 4:
-        it = map(_evaluate, jobs)
-        results = list(progress_bar(it, progress, "sweep", "pt", len(jobs)))
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            it = pool.map(_evaluate, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
-            results = list(progress_bar(it, progress, "sweep", "pt", len(jobs)))
-    return [{**{v.key: x for v, x in zip(varies, p)}, **r} for p, r in zip(points, results)]
+        return list(progress_bar(map(fn, jobs), progress, label, "pt", len(jobs)))
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        it = pool.map(fn, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
+        return list(progress_bar(it, progress, label, "pt", len(jobs)))
+
+
+def _run_dask(jobs, address: str, progress: bool):
+    try:
+        from distributed import Client, as_completed
+    except ImportError:
+        raise DesignError("", "--scheduler needs dask.distributed: pip install -e '.[explore]'") from None
+    try:
+        client = Client(address, timeout="10s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise DesignError("", f"--scheduler {address}: cannot reach a Dask scheduler there ({exc})") from None
+    with client:
+        futures = client.map(_evaluate, jobs, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        results = [None] * len(jobs)
+        for fut in progress_bar(as_completed(futures), progress, "sweep (dask)", "pt", len(jobs)):
+            results[index[fut.key]] = fut.result()
+    return results
+
+
+def write_parquet(rows, path):
+    """The sweep as a Parquet table (pyarrow), one column per CSV column."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise DesignError("", "--parquet needs pyarrow: pip install -e '.[explore]'") from None
+    pq.write_table(pa.Table.from_pylist(rows), path)
 
 
 def write_csv(rows, path):

@@ -47,6 +47,10 @@ class Piece:
     def slope_at(self, r):
         order = np.argsort(self.r)
         rr, tt = self.r[order], self.theta[order]
+        rr, first = np.unique(rr, return_index=True)      # repeated radii: no finite slope there
+        tt = tt[first]
+        if len(rr) < 2:
+            return np.full_like(np.asarray(r, float), np.nan)
         g = np.gradient(tt, rr) if len(rr) > 2 else np.full_like(rr, (tt[-1] - tt[0]) / (rr[-1] - rr[0]))
         return np.interp(r, rr, g)
 

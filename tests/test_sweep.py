@@ -66,10 +66,19 @@ def test_sweep_command(tmp_path):
 
 
 def test_interference_flag_in_sweep():
+    """The sweep's flag is the 2-D check's verdict: an involute CS whose tooth space is widened
+    step by step interferes, then clears; each point's depth equals check_2d's at the same
+    positions."""
     pytest.importorskip("manifold3d")
-    rows = run_sweep(D, [parse_vary(D, "clearance_coeff=0.2:0.3:2")], workers=1, check_positions=4)
-    assert all(r["interfering"] is False for r in rows)
-    assert all(r["max_overlap_depth_mm"] < 1e-3 for r in rows)
+    from hdcad.interference import check_2d
+    from hdcad.solver import solve
+    d = D.with_values({"circular_spline.profile": "involute"})
+    rows = run_sweep(d, [parse_vary(d, "space_width_coeff=1.22:1.58:3")], workers=1, check_positions=4)
+    assert [r["interfering"] for r in rows] == [True, True, False]
+    for r in rows:
+        ref = check_2d(solve(d.with_values({"circular_spline.space_width_coeff": r["circular_spline.space_width_coeff"]})), 4)
+        assert r["interfering"] == ref.interfering
+        assert r["max_overlap_depth_mm"] == pytest.approx(ref.max_depth, rel=1e-6, abs=1e-9)
 
 
 def test_sensitivity_table_matches_finite_differences():
@@ -92,3 +101,48 @@ def test_long_work_shows_a_progress_bar(tmp_path):
                           timeout=300)
     # tqdm always draws the bar with its total first ("0/4"); later redraws depend on timing
     assert proc.returncode == 0 and "sweep:" in proc.stderr and "0/4" in proc.stderr
+
+
+def _same(a, b):
+    return (isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b)) or a == b
+
+
+def test_dask_path_equals_local_path():
+    """The same two-key grid, with the interference flag, on a local Dask cluster and in-process."""
+    pytest.importorskip("distributed")
+    from distributed import LocalCluster
+    vary = parse_vary(D, "zeta_deg=9.5:10.8:5")
+    bad = parse_vary(D, "hl=0.1:0.1:1")
+    grid = [vary, bad]
+    local = run_sweep(D, grid, workers=1, check_positions=2)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        remote = run_sweep(D, grid, check_positions=2, scheduler=cluster.scheduler_address)
+    assert len(remote) == len(local) == 5
+    for a, b in zip(local, remote):
+        assert a.keys() == b.keys()
+        assert all(_same(a[k], b[k]) for k in a), (a, b)
+
+
+def test_unreachable_scheduler_is_a_clear_error():
+    pytest.importorskip("distributed")
+    with pytest.raises(DesignError, match="cannot reach a Dask scheduler"):
+        run_sweep(D, [parse_vary(D, "zeta_deg=9.5:10:2")], scheduler="tcp://127.0.0.1:9")
+
+
+def test_parquet_equals_csv(tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    exe = Path(sys.executable).with_name("hdcad")
+    out = tmp_path / "p"
+    r = subprocess.run([str(exe), "sweep", "--vary", "zeta_deg=9.5:10.6:3", "--parquet", "--check", "1",
+                        "--no-plots", "-q", "-o", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    table = pq.read_table(out / "sweep.parquet").to_pylist()
+    rows = list(csv.DictReader(open(out / "sweep.csv")))
+    assert len(table) == len(rows) == 3
+    for t, c in zip(table, rows):
+        assert t.keys() == c.keys()
+        for k, v in t.items():
+            if isinstance(v, float):
+                assert v == pytest.approx(float(c[k]), rel=1e-12, nan_ok=True)
+            elif isinstance(v, bool):
+                assert str(v) == c[k]

@@ -1,0 +1,56 @@
+"""The quick overlap check (sweeps, optimisation) against the full 2-D check."""
+
+import pytest
+
+from hdcad.design import default_design, design_from_dict
+from hdcad.solver import build_kinematics, solve
+
+pytest.importorskip("manifold3d")
+from hdcad.interference import QuickChecker, _decimated, check_2d, quick_check  # noqa: E402
+
+CASES = {
+    "conjugate": ({}, None),
+    "w0 +20 %": ({}, 1.2),
+    "w0 -10 %": ({}, 0.9),
+    "involute CS": ({"circular_spline": {"profile": "involute"}}, None),
+    "four-roller": ({"wave_generator": {"type": "four-roller"}}, None),
+    "approximate kinematics": ({"wave_generator": {"model": "approximate"}}, None),
+}
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_quick_check_equals_full_check(name):
+    """Same verdict; the same overlap depth to 0.01 um (the quick path samples the CS outline
+    more coarsely; contact overlaps are ~0.04 um deep, interference tens of um)."""
+    raw, w0 = CASES[name]
+    d = design_from_dict(raw)
+    sol = solve(d)
+    kin = build_kinematics(d.with_values({"wave_generator.w0_coeff": w0})) if w0 else None
+    bad, depth, area = quick_check(sol, 3, kin)
+    full = check_2d(sol, 3, kinematics=kin)
+    assert bad == full.interfering
+    assert depth == pytest.approx(full.max_depth, abs=1e-5, rel=2e-3)
+    assert area == pytest.approx(full.max_overlap_area, abs=2e-5, rel=5e-3)
+
+
+def test_culling_keeps_every_tooth_that_overlaps():
+    """Teeth dropped by the polar-graph cull have no overlap in the full check."""
+    d = default_design()
+    sol = solve(d)
+    kin = build_kinematics(d.with_values({"wave_generator.w0_coeff": 1.2}))
+    ch = QuickChecker(sol, kin)
+    _, kept = ch.candidates(0.0)
+    full = check_2d(sol, 1, kinematics=kin).positions[0]
+    overlapping = set(int(i) for i in (full.tooth_overlap > 0).nonzero()[0])
+    assert overlapping and overlapping <= set(int(i) for i in kept)
+    assert len(kept) < d.z1 // 2          # and the cull does drop most teeth
+
+
+def test_decimated_outline_keeps_ends_and_corners():
+    import numpy as np
+    t = np.linspace(0, 1, 1001)
+    path = np.vstack([np.stack([t, 0 * t], 1), np.stack([1 + 0 * t[1:], t[1:]], 1)])   # an L
+    out = _decimated(path, 0.1)
+    assert (out[0] == path[0]).all() and (out[-1] == path[-1]).all()
+    assert any((out == [1.0, 0.0]).all(axis=1))            # the corner survives
+    assert 20 <= len(out) <= 24
