@@ -20,8 +20,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .progress import progress as progress_bar
-from .outlines import (ccw, circle_points, cs_pitch_outline, deformed_teeth,
-                       involute_cs_pitch_outline, resample, ring_from_pitch, rotate)
+from .outlines import (ccw, circle_points, cs_pitch_outline, deformed_teeth, deformed_teeth_array,
+                       involute_cs_pitch_outline, polygon_area, resample, ring_from_pitch, rotate,
+                       tooth_polygon)
 
 DEPTH_TOL_MM = 1e-3     # overlap deeper than this is interference
 CONTACT_TOL_COEFF = 4e-5   # a loaded flank closer than this (x module) to the CS is in contact
@@ -263,6 +264,8 @@ class QuickChecker:
         th = np.arctan2(dense[:, 0], dense[:, 1])
         self.polar = (th, np.hypot(*dense.T)) if np.all(np.diff(th) > 0) else None
         self.margin = 0.002 * d.module
+        self.cut = 0.05 * d.module
+        self.tooth = tooth_polygon(sol)
         self.r_cs_tip = float(np.hypot(*pitch.T).min())
         self.r_out = sol.cs_root_radius + 2 * d.module
 
@@ -300,16 +303,28 @@ class QuickChecker:
         return m3.CrossSection(polys, m3.FillRule.Positive)
 
     def candidates(self, phi0: float):
-        """The deformed teeth at ``phi0`` and the indices of those within the cull margin."""
-        teeth = deformed_teeth(self.sol, phi0, self.kin)
+        """The deformed teeth at ``phi0`` that come within the cull margin of the CS, each cut
+        down to its part beyond ``r_cs_tip - 0.05 m`` (no CS material lies below the CS tip
+        circle; the closing chord stays below it)."""
+        teeth = deformed_teeth_array(self.sol, phi0, self.tooth, self.kin)     # (z1, n, 2)
+        r = np.hypot(teeth[..., 0], teeth[..., 1])
         if self.polar is None:
-            return teeth, np.arange(self.z1)
-        pts = np.stack(teeth)                                   # (z1, n, 2)
-        th = np.arctan2(pts[..., 0], pts[..., 1])
-        step = 2 * math.pi / self.z2
-        rel = th - np.round(th / step) * step
-        pen = np.hypot(pts[..., 0], pts[..., 1]) - np.interp(rel, *self.polar)
-        return teeth, np.nonzero(pen.max(axis=1) > -self.margin)[0]
+            idx = np.arange(self.z1)
+        else:
+            th = np.arctan2(teeth[..., 0], teeth[..., 1])
+            step = 2 * math.pi / self.z2
+            rel = th - np.round(th / step) * step
+            pen = r - np.interp(rel, *self.polar)
+            idx = np.nonzero(pen.max(axis=1) > -self.margin)[0]
+        above = r > self.r_cs_tip - self.cut
+        out = []
+        for i in idx:
+            hit = np.flatnonzero(above[i])
+            if hit.size == 0:
+                continue
+            lo, hi = max(hit[0] - 1, 0), min(hit[-1] + 2, teeth.shape[1])
+            out.append(teeth[i, lo:hi])
+        return out
 
     def run(self, phis) -> list[tuple[float, float]]:
         """``(overlap area, max overlap depth)`` at each wave-generator position; the CS spaces
@@ -318,29 +333,38 @@ class QuickChecker:
         cands = [self.candidates(float(p)) for p in phis]
         step = 2 * math.pi / self.z2
         spaces = set()
-        for teeth, idx in cands:
-            for i in idx:
-                c = int(round(math.atan2(*teeth[i].mean(axis=0)) / step))
-                spaces.update(range(c - 2, c + 3))
+        for teeth in cands:
+            for t in teeth:
+                c = int(round(math.atan2(*t.mean(axis=0)) / step))
+                spaces.update(range(c - 1, c + 2))
         cs = self._cs_section(spaces) if spaces else None
         out = []
-        for teeth, idx in cands:
-            if len(idx) == 0:
+        for teeth in cands:
+            if not teeth:
                 out.append((0.0, 0.0))
                 continue
-            fs = m3.CrossSection([ccw(teeth[i]) for i in idx], m3.FillRule.Positive)
+            fs = m3.CrossSection([t if polygon_area(t) > 0 else t[::-1] for t in teeth],
+                                 m3.FillRule.Positive)
             inter = fs ^ cs
             area = inter.area()
-            depth = 0.0
-            if area > 0:
-                # each overlap piece as its own ring (thin overlaps have no holes): 2 A / P
-                for ring in inter.to_polygons():
-                    nxt = np.roll(ring, -1, axis=0)
-                    a = 0.5 * abs(float(np.sum(ring[:, 0] * nxt[:, 1] - nxt[:, 0] * ring[:, 1])))
-                    perim = float(np.hypot(*(nxt - ring).T).sum())
-                    depth = max(depth, 2 * a / max(perim, 1e-300))
-            out.append((float(area), depth))
+            out.append((float(area), _max_ring_depth(inter.to_polygons()) if area > 0 else 0.0))
         return out
+
+
+def _max_ring_depth(rings) -> float:
+    """Largest ``2 A / P`` over the rings of an overlap (each thin overlap piece is one ring
+    without holes), vectorised over all rings at once."""
+    rings = [np.asarray(r, float) for r in rings if len(r) >= 3]
+    if not rings:
+        return 0.0
+    pts = np.vstack(rings)
+    starts = np.cumsum([0] + [len(r) for r in rings[:-1]])
+    nxt = np.vstack([np.roll(r, -1, axis=0) for r in rings])
+    cross = pts[:, 0] * nxt[:, 1] - nxt[:, 0] * pts[:, 1]
+    seg = np.hypot(nxt[:, 0] - pts[:, 0], nxt[:, 1] - pts[:, 1])
+    area = 0.5 * np.abs(np.add.reduceat(cross, starts))
+    perim = np.add.reduceat(seg, starts)
+    return float(np.max(2 * area / np.maximum(perim, 1e-300)))
 
 
 def quick_check(sol, positions: int = 2, kinematics=None) -> tuple[bool, float, float]:

@@ -184,7 +184,25 @@ class Kinematics:
         return Pose(phi, rho, (a * w1 + b * (-w)) / rho, phi1, dphi1, axis - phi1, daxis - dphi1)
 
     def cs_pose(self, phi) -> CSPose:
-        """Tooth pose in the circular-spline frame (the CS turned by ``(z1/z2) phi``)."""
+        """Tooth pose in the circular-spline frame (the CS turned by ``(z1/z2) phi``).
+
+        The solver asks for the poses of its whole phi grid once per flank segment: results for
+        arrays of 1000 values and more are memoised (by their bytes; the poses are read only)."""
+        phi = np.asarray(phi, float)
+        if phi.size >= 1000:
+            memo = self.__dict__.setdefault("_cs_memo", {})
+            key = (phi.shape, hash(phi.tobytes()))
+            hit = memo.get(key)
+            if hit is None:
+                hit = memo[key] = self._cs_pose(phi)
+                for arr in (hit.phi, hit.p, hit.dp, hit.gamma, hit.Phi, hit.dPhi):
+                    arr.flags.writeable = False
+                while len(memo) > 4:
+                    memo.pop(next(iter(memo)))
+            return hit
+        return self._cs_pose(phi)
+
+    def _cs_pose(self, phi) -> CSPose:
         ps = self.pose(phi)
         ratio = self.z1 / self.z2
         gamma = ps.phi1 - ratio * np.asarray(phi, float)

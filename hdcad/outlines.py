@@ -130,18 +130,12 @@ def offset_path(path, distance):
     return path + distance * normal
 
 
-def deformed_teeth(sol, phi0: float, kinematics=None, rim_overlap: float = 0.1,
-                   per_segment: int = 40) -> list[np.ndarray]:
-    """Every FS tooth as a closed polygon (tooth and rim down to the neutral line), deformed and
-    placed in the CS frame with tooth 0 at material angle ``phi0`` (rad) from the major axis.
-
-    Tooth ``k`` sits at ``phi_k = phi0 + 2 pi k / z1``; its pose is the CS-frame pose of that
-    angle turned by ``2 pi k / z2`` (the CS has turned with tooth 0).  Root lands are widened by
-    ``rim_overlap`` of a pitch so that neighbouring teeth overlap into one body.
-    """
+def tooth_polygon(sol, rim_overlap: float = 0.1, per_segment: int = 40) -> np.ndarray:
+    """The closed undeformed tooth polygon that :func:`deformed_teeth` moves: the tooth and the
+    rim down to the neutral line, root lands widened by ``rim_overlap`` of a pitch, in the tooth
+    frame (neutral point at the origin)."""
     prof = sol.profile
-    kin = kinematics or sol.kinematics
-    z1, z2 = sol.design.z1, sol.design.z2
+    z1 = sol.design.z1
     path = prof.tooth_outline(per_segment=per_segment, closed=False)
     half = math.pi / z1 * (1 + rim_overlap)
     ends = []
@@ -150,12 +144,34 @@ def deformed_teeth(sol, phi0: float, kinematics=None, rim_overlap: float = 0.1,
         ends.append(prof.root_radius * np.stack([np.sin(a), np.cos(a)], axis=1))
     rim_a = np.linspace(half, -half, 12)
     rim = prof.r_m * np.stack([np.sin(rim_a), np.cos(rim_a)], axis=1)
-    tooth = np.vstack([ends[0][::-1], path, ends[1], rim]) - np.array([0.0, prof.r_m])
+    return np.vstack([ends[0][::-1], path, ends[1], rim]) - np.array([0.0, prof.r_m])
+
+
+def deformed_teeth(sol, phi0: float, kinematics=None, rim_overlap: float = 0.1,
+                   per_segment: int = 40, tooth: np.ndarray | None = None) -> list[np.ndarray]:
+    """Every FS tooth as a closed polygon (tooth and rim down to the neutral line), deformed and
+    placed in the CS frame with tooth 0 at material angle ``phi0`` (rad) from the major axis.
+
+    Tooth ``k`` sits at ``phi_k = phi0 + 2 pi k / z1``; its pose is the CS-frame pose of that
+    angle turned by ``2 pi k / z2`` (the CS has turned with tooth 0).  Root lands are widened by
+    ``rim_overlap`` of a pitch so that neighbouring teeth overlap into one body.  ``tooth``: the
+    :func:`tooth_polygon` to move (computed when not given).
+    """
+    if tooth is None:
+        tooth = tooth_polygon(sol, rim_overlap, per_segment)
+    return list(deformed_teeth_array(sol, phi0, tooth, kinematics))
+
+
+def deformed_teeth_array(sol, phi0: float, tooth: np.ndarray, kinematics=None) -> np.ndarray:
+    """:func:`deformed_teeth` as one ``(z1, n_points, 2)`` array, for a given tooth polygon."""
+    kin = kinematics or sol.kinematics
+    z1, z2 = sol.design.z1, sol.design.z2
     k = np.arange(z1)
     phis = phi0 + 2 * math.pi * k / z1
     pose = kin.cs_pose(phis)
     pts = to_cs(tooth[:, None, :], pose)                     # (n_pts, z1, 2)
-    out = []
-    for i in range(z1):
-        out.append(rotate(pts[:, i], 2 * math.pi * i / z2))
-    return out
+    turn = 2 * math.pi * k / z2                              # each tooth with its CS space
+    c, s = np.cos(turn), np.sin(turn)
+    x, y = pts[..., 0], pts[..., 1]
+    placed = np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+    return placed.transpose(1, 0, 2)

@@ -17,6 +17,7 @@ Steps
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -148,11 +149,19 @@ def build_profile(design: Design) -> ToothProfile:
 
 
 def build_kinematics(design: Design) -> Kinematics:
+    """The kinematics of a design (cached by the values it depends on: sweeps and optimisation
+    over tooth coefficients reuse one, with its memoised poses)."""
     d = design
     bearing = d["wave_generator.bearing_thickness"] or 0.2 * d.pitch_radius
-    wg = WaveGenerator(d["wave_generator.type"], d.w0, d["wave_generator.roller_angle_deg"],
-                       offset=bearing + d.ds)
-    return Kinematics(d.neutral_radius, wg, d.z1, d.z2, d["wave_generator.model"])
+    return _kinematics(d.neutral_radius, d["wave_generator.type"], d.w0,
+                       d["wave_generator.roller_angle_deg"], bearing + d.ds, d.z1, d.z2,
+                       d["wave_generator.model"])
+
+
+@functools.lru_cache(maxsize=8)
+def _kinematics(r_m, wg_type, w0, roller_angle_deg, offset, z1, z2, model) -> Kinematics:
+    wg = WaveGenerator(wg_type, w0, roller_angle_deg, offset=offset)
+    return Kinematics(r_m, wg, z1, z2, model)
 
 
 def with_top_land(profile: ToothProfile) -> ToothProfile:

@@ -38,12 +38,24 @@ def test_culling_keeps_every_tooth_that_overlaps():
     d = default_design()
     sol = solve(d)
     kin = build_kinematics(d.with_values({"wave_generator.w0_coeff": 1.2}))
+    import math
+    import numpy as np
     ch = QuickChecker(sol, kin)
-    _, kept = ch.candidates(0.0)
+    kept = ch.candidates(0.0)
     full = check_2d(sol, 1, kinematics=kin).positions[0]
-    overlapping = set(int(i) for i in (full.tooth_overlap > 0).nonzero()[0])
-    assert overlapping and overlapping <= set(int(i) for i in kept)
-    assert len(kept) < d.z1 // 2          # and the cull does drop most teeth
+    overlapping = (full.tooth_overlap > 0).nonzero()[0]
+    # the kept teeth by their angle: the full check's tooth i sits near the CS space i
+    kept_angles = np.array([math.atan2(*t.mean(axis=0)) for t in kept])
+    step = 2 * math.pi / d.z2
+    for i in overlapping:
+        a = math.atan2(*full_centre(sol, kin, i))
+        assert np.min(np.abs(np.angle(np.exp(1j * (kept_angles - a))))) < 0.5 * step, i
+    assert len(overlapping) and len(kept) < d.z1 // 2          # and the cull drops most teeth
+
+
+def full_centre(sol, kin, i):
+    from hdcad.outlines import deformed_teeth
+    return deformed_teeth(sol, 0.0, kin)[i].mean(axis=0)
 
 
 def test_decimated_outline_keeps_ends_and_corners():
