@@ -244,6 +244,42 @@ def cmd_optimize(args) -> int:
     return 0
 
 
+def _design_or_template(name):
+    """A design file, or a template's name when no such file exists."""
+    from pathlib import Path
+    from .design import load_design
+    if Path(name).exists() or name.endswith(".toml"):
+        return load_design(name)
+    from .templates import template_path
+    return load_design(template_path(name))
+
+
+def cmd_compare(args) -> int:
+    if len(args.designs) < 2:
+        raise DesignError("", "give at least two designs to compare (files or template names)")
+    if not 1 <= args.positions <= 1000:
+        raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
+    designs = [_design_or_template(n) for n in args.designs]
+    from pathlib import Path
+    labels = [Path(n).stem for n in args.designs]
+    if len(set(labels)) < len(labels):
+        labels = [f"{i + 1}: {lab}" for i, lab in enumerate(labels)]
+    from .compare import compare, gear_differences, plot_compare, table, to_json
+    diff = gear_differences(designs)
+    records = compare(designs, labels, args.positions, progress=not args.quiet)
+    from .atomic import OutputSet
+    with OutputSet(args.output) as out:
+        out.path("compare.json").write_text(json.dumps(_clean({"designs": args.designs, "differences": diff,
+                                                               "records": to_json(records)}), indent=1) + "\n")
+        if not args.no_plots:
+            plot_compare(records, out.path("compare.png"))
+    print(table(records))
+    if diff:
+        print(f"note: the designs are not one gear: they differ in {', '.join(diff)}")
+    print("wrote: " + ", ".join(str(p) for p in out.written))
+    return 0
+
+
 def cmd_templates(args) -> int:
     from .templates import list_templates
     for name, line in list_templates():
@@ -330,6 +366,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="wave-generator positions of the interference constraint (2)")
     o.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     o.set_defaults(func=cmd_optimize)
+    k = sub.add_parser("compare", help="designs side by side: zones, contact, interference, backlash")
+    k.add_argument("designs", nargs="+", metavar="DESIGN", help="design files or template names (2 or more)")
+    k.add_argument("-n", "--positions", type=int, default=16, help="check positions over one pitch (16)")
+    k.add_argument("-o", "--output", default="out", help="output folder for compare.json / compare.png")
+    k.add_argument("--no-plots", action="store_true")
+    k.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    k.set_defaults(func=cmd_compare)
     t = sub.add_parser("templates", help="list the design templates")
     t.set_defaults(func=cmd_templates)
     return p

@@ -1,0 +1,132 @@
+"""Side-by-side comparison of designs of one gear (say DCA teeth against involute teeth).
+
+For each design: the conjugate solution (zones, gap, union, teeth in contact, junction), the full
+2-D interference check over one tooth pitch, and along the mesh the loaded-flank clearance and the
+circumferential backlash of every tooth, and how many teeth come within 5 um of contact (those
+share the load once the teeth deflect by that much).  :func:`plot_compare` puts the curves of all designs on
+shared axes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+NEAR_MM = 0.005          # a loaded flank this close to the CS shares load under small deflection
+
+SAME_GEAR_KEYS = ("gear.module", "gear.z_flex", "gear.z_circ", "wave_generator.type",
+                  "wave_generator.w0_coeff", "wave_generator.model", "flexspline.ds_coeff")
+
+
+def gear_differences(designs) -> list[str]:
+    """Keys of :data:`SAME_GEAR_KEYS` on which the designs differ (a comparison across gears)."""
+    return [k for k in SAME_GEAR_KEYS if len({d[k] for d in designs}) > 1]
+
+
+SHORT = {"double-circular-arc": "DCA", "double-circular-arc-offsets": "DCA (offsets)",
+         "involute": "involute"}
+
+
+def describe(design) -> str:
+    cs = design["circular_spline.profile"]
+    return f"{SHORT[design.profile_type]} / {'conjugate' if cs == 'conjugate' else 'involute'} CS"
+
+
+def compare(designs, labels, positions: int = 16, progress: bool = False) -> list[dict]:
+    """One record per design: solution metrics, check verdict, and the per-tooth curves along
+    the mesh (tooth angle from the major axis, clearance, backlash) over ``positions``."""
+    from .interference import check_2d
+    from .solver import solve
+    from .sweep import metrics
+    out = []
+    for design, label in zip(designs, labels):
+        sol = solve(design)
+        res = check_2d(sol, positions, progress=progress)
+        phi = np.concatenate([p.tooth_phi_deg for p in res.positions])
+        clr = np.concatenate([p.clearance for p in res.positions])
+        bl = np.concatenate([p.backlash for p in res.positions])
+        order = np.argsort(phi)
+        tic = [p.teeth_in_contact for p in res.positions]
+        within = [int(np.count_nonzero(p.clearance < NEAR_MM)) for p in res.positions]
+        out.append({
+            "label": label, "profile": describe(design), **metrics(sol),
+            "check_teeth_in_contact": [min(tic), max(tic)],
+            "interfering": bool(res.interfering), "max_overlap_depth_mm": res.max_depth,
+            "teeth_within_5um": float(np.mean(within)),
+            "curves": {"phi_deg": phi[order], "clearance_mm": clr[order], "backlash_mm": bl[order]},
+        })
+    return out
+
+
+def table(records) -> str:
+    def zone(r, name):
+        a, b = r[f"{name}_start_deg"], r[f"{name}_end_deg"]
+        return "none" if not math.isfinite(a) else f"{a:.2f} .. {b:.2f}"
+
+    def num(v, spec):
+        return "n/a" if v is None or (isinstance(v, float) and not math.isfinite(v)) else format(v, spec)
+
+    rows = [("profile", lambda r: r["profile"]),
+            ("engagement zone (deg)", lambda r: zone(r, "engagement")),
+            ("ingression zone (deg)", lambda r: zone(r, "ingression")),
+            ("gap (deg)", lambda r: num(r["gap_deg"], ".2f")),
+            ("union width (deg)", lambda r: num(r["union_width_deg"], ".2f")),
+            ("teeth in contact (solver)", lambda r: num(float(r["teeth_in_contact"]), ".2f")),
+            ("teeth in contact (check)", lambda r: "{} .. {}".format(*r["check_teeth_in_contact"])),
+            ("junction jump (deg)", lambda r: num(r["junction_jump_deg"], ".3f")),
+            ("interference", lambda r: ("INTERFERING " if r["interfering"] else "clear ")
+             + f"({r['max_overlap_depth_mm'] * 1000:.3f} um)"),
+            ("teeth within 5 um of contact", lambda r: num(r["teeth_within_5um"], ".1f"))]
+    col = max(22, *(len(r["label"]) + 2 for r in records), *(len(r["profile"]) + 2 for r in records))
+    lines = [f"{'':<28}" + "".join(f"{r['label']:>{col}}" for r in records)]
+    for name, fn in rows:
+        lines.append(f"{name:<28}" + "".join(f"{fn(r):>{col}}" for r in records))
+    return "\n".join(lines)
+
+
+def to_json(records) -> list[dict]:
+    out = []
+    for r in records:
+        c = r["curves"]
+        out.append({**{k: v for k, v in r.items() if k != "curves"},
+                    "curves": {k: [None if not math.isfinite(x) else float(x) for x in v]
+                               for k, v in c.items()}})
+    return out
+
+
+def plot_compare(records, path, title="") -> None:
+    """Shared axes: the conjugate zones of each design (bars), the loaded-flank clearance and the
+    circumferential backlash of every tooth against its angle from the major axis."""
+    from .plots import _pyplot
+    plt = _pyplot()
+    fig, (ax0, ax1, ax2) = plt.subplots(3, 1, figsize=(9, 9), sharex=True,
+                                        gridspec_kw={"height_ratios": [1, 2, 2]})
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, r in enumerate(records):
+        c = colours[i % len(colours)]
+        for zone, hatch in (("engagement", ""), ("ingression", "//")):
+            a, b = r[f"{zone}_start_deg"], r[f"{zone}_end_deg"]
+            if math.isfinite(a):
+                ax0.barh(i, b - a, left=a, color=c, alpha=0.8 if not hatch else 0.45, hatch=hatch,
+                         edgecolor="k", lw=0.5, label=f"{r['label']}: {zone}")
+        cur = r["curves"]
+        phi, clr, bl = cur["phi_deg"], cur["clearance_mm"], cur["backlash_mm"]
+        ok = np.isfinite(clr)
+        ax1.semilogy(phi[ok], np.maximum(clr[ok], 1e-7) * 1000, ".", ms=2, color=c, label=r["label"])
+        okb = np.isfinite(bl)
+        ax2.plot(phi[okb], bl[okb] * 1000, ".", ms=2, color=c, label=r["label"])
+    ax0.set_yticks(range(len(records)), [r["label"] for r in records])
+    ax0.set_title("conjugate zones (solid: engagement, hatched: ingression)", fontsize=9)
+    ax0.grid(alpha=0.3, axis="x")
+    ax1.set_ylabel("loaded-flank clearance (um)")
+    ax1.legend(fontsize=8, markerscale=4)
+    ax1.grid(alpha=0.3)
+    ax2.set_ylabel("circumferential backlash (um)")
+    ax2.set_xlabel("tooth angle phi from the major axis (deg)")
+    ax2.legend(fontsize=8, markerscale=4)
+    ax2.grid(alpha=0.3)
+    fig.suptitle(title or "hdcad compare")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,73 @@
+"""hdcad compare: one gear with DCA and involute teeth side by side."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import hdcad
+from hdcad.design import load_design
+from hdcad.templates import template_path
+
+pytest.importorskip("manifold3d")
+from hdcad.compare import compare, gear_differences, table  # noqa: E402
+
+EXE = Path(sys.executable).with_name("hdcad")
+
+
+def test_dca_against_involute_same_gear():
+    dca = hdcad.default_design()
+    inv = load_design(template_path("involute-baseline"))
+    assert gear_differences([dca, inv]) == []
+    recs = compare([dca, inv], ["dca", "involute"], positions=4)
+    by = {r["label"]: r for r in recs}
+    # the numbers are the solver's and the check's for each design
+    for r, d in ((by["dca"], dca), (by["involute"], inv)):
+        sol = hdcad.solve(d)
+        assert r["teeth_in_contact"] == pytest.approx(sol.teeth_in_contact)
+        assert r["union_width_deg"] == pytest.approx(sol.union_width_deg)
+        assert not r["interfering"]
+        assert r["check_teeth_in_contact"][0] >= 1
+    lo, hi = by["dca"]["check_teeth_in_contact"]           # the check sees the solver's contact
+    assert lo - 1 <= by["dca"]["teeth_in_contact"] <= hi + 1
+    # what the comparison is for: DCA teeth mesh conjugately over a much wider zone
+    assert by["dca"]["union_width_deg"] > 5 * by["involute"]["union_width_deg"]
+    assert by["dca"]["teeth_within_5um"] > by["involute"]["teeth_within_5um"]
+    text = table(recs)
+    assert "DCA / conjugate CS" in text and "involute / conjugate CS" in text
+
+
+def test_compare_command(tmp_path):
+    out = tmp_path / "c"
+    r = subprocess.run([str(EXE), "compare", "default", "involute-baseline", "-n", "2", "-q", "-o", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "teeth in contact (solver)" in r.stdout and "note:" not in r.stdout
+    data = json.loads((out / "compare.json").read_text())
+    assert [rec["label"] for rec in data["records"]] == ["default", "involute-baseline"]
+    curves = data["records"][0]["curves"]
+    assert len(curves["phi_deg"]) == len(curves["backlash_mm"]) == 2 * 160
+    import matplotlib.image as mpimg
+    assert mpimg.imread(out / "compare.png").shape[0] > 500
+
+
+def test_compare_across_gears_notes_it(tmp_path):
+    other = tmp_path / "m06.toml"
+    other.write_text("[gear]\nmodule = 0.6\n")
+    r = subprocess.run([str(EXE), "compare", "default", str(other), "-n", "1", "-q", "--no-plots",
+                        "-o", str(tmp_path / "o")], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "differ in gear.module" in r.stdout
+
+
+@pytest.mark.parametrize("args,phrase", [(["default"], "at least two"),
+                                         (["default", "no-such-design"], "no template named"),
+                                         (["default", "missing.toml"], "cannot read"),
+                                         (["default", "default", "-n", "0"], "--positions")])
+def test_compare_bad_input(tmp_path, args, phrase):
+    out = tmp_path / "x"
+    r = subprocess.run([str(EXE), "compare", *args, "-q", "-o", str(out)], capture_output=True, text=True,
+                       timeout=120, cwd=tmp_path)
+    assert r.returncode == 2 and phrase in r.stderr and not out.exists(), r.stderr
