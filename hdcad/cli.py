@@ -280,6 +280,22 @@ def cmd_compare(args) -> int:
     return 0
 
 
+def cmd_report(args) -> int:
+    design = _load(args.design, args.template)
+    if not 1 <= args.positions <= 1000:
+        raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
+    from pathlib import Path
+    if Path(args.output).is_dir():
+        raise DesignError("", f"-o {args.output} is a folder; give the report's file name (report.html)")
+    from .report import build_report
+    page = build_report(design, source=args.design or (f"template {args.template}" if args.template else ""),
+                        positions=args.positions, solids=not args.no_solids, progress=not args.quiet)
+    from .atomic import write_file_atomic
+    path = write_file_atomic(args.output, page)
+    print(f"hdcad report: wrote {path} ({len(page) / 1e6:.1f} MB, self-contained)")
+    return 0
+
+
 def cmd_templates(args) -> int:
     from .templates import list_templates
     for name, line in list_templates():
@@ -373,6 +389,13 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("--no-plots", action="store_true")
     k.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     k.set_defaults(func=cmd_compare)
+    r = sub.add_parser("report", help="one self-contained HTML page: solution, plots, animation, solids")
+    _design_args(r)
+    r.add_argument("-o", "--output", default="report.html", help="the page to write (report.html)")
+    r.add_argument("-n", "--positions", type=int, default=16, help="check positions over one pitch (16)")
+    r.add_argument("--no-solids", action="store_true", help="leave out the pictures of the solids")
+    r.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=cmd_report)
     t = sub.add_parser("templates", help="list the design templates")
     t.set_defaults(func=cmd_templates)
     return p
