@@ -17,6 +17,7 @@ install: $(STAMP)
 
 demo: $(STAMP)
 	$(VENV)/bin/hdcad build -o out
+	$(VENV)/bin/hdcad report -q -o out/report.html
 
 test: $(STAMP)
 	$(PY) -m pytest -q
@@ -24,6 +25,8 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(PY) benchmarks/bench_solve.py
 	$(PY) benchmarks/bench_solids.py
+	$(PY) benchmarks/bench_sweep.py
+	$(PY) benchmarks/bench_optimize.py
 	-$(PY) benchmarks/bench_freecad.py
 
 # FreeCAD: link this folder (the Addon Manager's layout: package.xml at the top, workbench in
