@@ -87,6 +87,8 @@ def summary_table(sol) -> str:
 
 def cmd_solve(args) -> int:
     design = _load(args.design)
+    if not getattr(args, 'json', False):
+        _check_output_dir(args.output)
     from .solver import solve
     sol = solve(design)
     if args.json:
@@ -102,6 +104,7 @@ def cmd_solve(args) -> int:
 
 def cmd_check(args) -> int:
     design = _load(args.design, args.template)
+    _check_output_dir(args.output)
     from .solver import build_kinematics, solve
     from .interference import check_2d
     from .errors import DesignError as _DE
@@ -148,6 +151,7 @@ def cmd_check(args) -> int:
 
 def cmd_build(args) -> int:
     design = _load(args.design, args.template)
+    _check_output_dir(args.output)
     from .export import build, parse_formats
     formats = parse_formats(args.format)
     from .solver import solve
@@ -184,6 +188,10 @@ def cmd_sweep(args) -> int:
             out.path("sensitivity.json").write_text(json.dumps(_clean(table), indent=1) + "\n")
         print("wrote: " + ", ".join(str(p) for p in out.written))
         return 0
+    if args.check < 0 or args.check > 64:
+        raise DesignError("", f"--check = {args.check} must lie in [0, 64] positions")
+    _check_workers(args.workers)
+    _check_output_dir(args.output)
     varies = [parse_vary(design, v) for v in args.vary]
     if not 1 <= len(varies) <= 2:
         raise DesignError("", "give one or two --vary KEY=START:STOP:COUNT")
@@ -223,11 +231,12 @@ def cmd_optimize(args) -> int:
         raise DesignError("", "--maxiter must lie in [1, 10000] and --popsize in [2, 200]")
     if not 1 <= args.check_positions <= 64:
         raise DesignError("", f"--check-positions = {args.check_positions} must lie in [1, 64]")
+    if not 0 <= args.seed < 2 ** 32:
+        raise DesignError("", f"--seed = {args.seed} must lie in [0, 2^32)")
+    _check_workers(args.workers)
+    _check_output_file(args.output)
     limits = Limits(args.max_junction_deg, args.min_tip_land, args.min_root_thickness,
                     args.min_clearance, args.check_positions)
-    from pathlib import Path
-    if Path(args.output).is_dir():
-        raise DesignError("", f"-o {args.output} is a folder; give the optimised design's file name")
     result = optimize(design, params, weights, limits, seed=args.seed, maxiter=args.maxiter,
                       popsize=args.popsize, workers=args.workers, progress=not args.quiet)
     text = table(result)
@@ -242,6 +251,30 @@ def cmd_optimize(args) -> int:
         print(f"note: {note}")
     print(f"{result.evaluations} evaluations in {result.seconds:.1f} s; wrote: {path}")
     return 0
+
+
+def _check_workers(workers):
+    if workers is not None and not 1 <= workers <= 1024:
+        raise DesignError("", f"--workers = {workers} must lie in [1, 1024]")
+
+
+def _check_output_dir(path):
+    """Fail before the work when the output folder cannot be made (a file in its way)."""
+    from pathlib import Path
+    p = Path(path)
+    for parent in [p, *p.parents]:
+        if parent.exists():
+            if not parent.is_dir():
+                raise DesignError("", f"-o {path}: {parent} exists and is not a folder")
+            break
+
+
+def _check_output_file(path):
+    from pathlib import Path
+    p = Path(path)
+    if p.is_dir():
+        raise DesignError("", f"-o {path} is a folder; give a file name")
+    _check_output_dir(p.parent if str(p.parent) else ".")
 
 
 def _design_or_template(name):
@@ -259,6 +292,7 @@ def cmd_compare(args) -> int:
         raise DesignError("", "give at least two designs to compare (files or template names)")
     if not 1 <= args.positions <= 1000:
         raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
+    _check_output_dir(args.output)
     designs = [_design_or_template(n) for n in args.designs]
     from pathlib import Path
     labels = [Path(n).stem for n in args.designs]
@@ -284,9 +318,7 @@ def cmd_report(args) -> int:
     design = _load(args.design, args.template)
     if not 1 <= args.positions <= 1000:
         raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
-    from pathlib import Path
-    if Path(args.output).is_dir():
-        raise DesignError("", f"-o {args.output} is a folder; give the report's file name (report.html)")
+    _check_output_file(args.output)
     from .report import build_report
     page = build_report(design, source=args.design or (f"template {args.template}" if args.template else ""),
                         positions=args.positions, solids=not args.no_solids, progress=not args.quiet)
@@ -413,7 +445,7 @@ def main(argv=None) -> int:
         print(f"hdcad: error: {exc.name or exc} is not installed; install the CAD extras: "
               "pip install -e '.[cad]'", file=sys.stderr)
         return 2
-    except (NotADirectoryError, IsADirectoryError, PermissionError) as exc:
+    except (NotADirectoryError, IsADirectoryError, FileExistsError, PermissionError) as exc:
         print(f"hdcad: error: {exc}", file=sys.stderr)
         return 2
 

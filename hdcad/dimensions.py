@@ -161,9 +161,9 @@ def part_geometry(sol, chord_tol_coeff: float = 4e-4) -> PartGeometry:
     face = _auto(d["flexspline.face_width"], 0.15 * dia)
     length = _auto(d["flexspline.length"], 0.8 * dia) if style != "ring" else face
     wall = _auto(d["flexspline.wall_thickness"], 0.6 * rim)
-    if style != "ring" and wall > rim + 1e-12:
-        raise DesignError("flexspline.wall_thickness", f"= {wall:g} mm is thicker than the rim under "
-                          f"the teeth ({rim:.4g} mm = 2 ds_coeff m); the wall must not exceed it")
+    if style != "ring" and wall >= rim - 1e-9:
+        raise DesignError("flexspline.wall_thickness", f"= {wall:g} mm is not thinner than the rim "
+                          f"under the teeth ({rim:.4g} mm = 2 ds_coeff m); the wall must be less")
     if style != "ring" and length < face + 2 * wall:
         raise DesignError("flexspline.length", f"= {length:g} mm leaves no wall below the teeth "
                           f"(face width {face:g} mm); it must exceed {face + 2 * wall:.4g} mm")
@@ -179,6 +179,9 @@ def part_geometry(sol, chord_tol_coeff: float = 4e-4) -> PartGeometry:
                               f"({3 * td:.4g} mm) do not fit below the teeth ({length - face:.4g} mm)")
     flange_r = 0.5 * _auto(d["flexspline.flange_diameter"], 1.35 * dia)
     flange_t = td
+    if style == "hat" and flange_t >= length - face:
+        raise DesignError("flexspline.diaphragm_thickness", f"= {td:g} mm: the hat's flange (as thick "
+                          f"as the diaphragm) does not fit below the teeth ({length - face:.4g} mm)")
     flange_bolts = None
     if style == "hat":
         if flange_r <= r_in + wall:

@@ -136,6 +136,14 @@ def flexspline_solid(g: PartGeometry) -> "Part.Solid":
     solid = Part.Solid(shell)
     if solid.Volume < 0:
         solid.reverse()
+    if not (shell.isClosed() and solid.isValid()):      # sewing failed: the slow, sure boolean
+        full = g.fs_body_section()
+        pts = [V(float(r), 0.0, float(z)) for r, z in full]
+        body = Part.Face(Part.makePolygon(pts + [pts[0]])).revolve(O, Z, 360)
+        rim = _prism(_face([teeth.copy(), _circle(r_in + wall)]), z0, z1 - z0)
+        solid = _single(body.fuse(rim).removeSplitter())
+        if g.fs_style == "hat" and g.flange_bolts is not None:
+            solid = _single(solid.cut(Part.makeCompound(cyls)))
     return solid
 
 
@@ -229,8 +237,14 @@ def deformed_ring_pieces(sol, g: PartGeometry, wg_angle_deg: float) -> list[np.n
             hit = _crossing(a[-8:], b[:8])
             if hit is not None:
                 ia, ib, x = hit
-                out[i - 1] = np.vstack([a[:len(a) - 8 + ia + 1], x])
-                out[(i + 1) % n] = np.vstack([x, b[ib + 1:]])
+                off = len(a) - len(a[-8:])
+                keep_a, keep_b = a[:off + ia + 1], b[ib + 1:]
+                if len(keep_a) and math.hypot(*(keep_a[-1] - x)) < 1e-9:
+                    keep_a = keep_a[:-1]                 # no repeated point for the spline
+                if len(keep_b) and math.hypot(*(keep_b[0] - x)) < 1e-9:
+                    keep_b = keep_b[1:]
+                out[i - 1] = np.vstack([keep_a, x])
+                out[(i + 1) % n] = np.vstack([x, keep_b])
             elif math.hypot(*(b[0] - a[-1])) > 1e-7:
                 out[i] = np.array([a[-1], b[0]])
     return [q for q in out if q is not None]

@@ -245,8 +245,9 @@ def _decimated(outline, spacing: float, corner_deg: float = 0.5):
 class QuickChecker:
     """Overlap-only 2-D check for sweeps and optimisation (the interference flag and depth of
     :func:`check_2d`, without clearance and backlash).  Every tooth is deformed; those with no
-    point within ``0.002 m`` of the CS space (read as the polar graph r(theta) it is) are dropped,
-    and only the CS tooth spaces around the rest are built and intersected with manifold3d."""
+    vertex within one polygon edge of the CS space (read as the polar graph r(theta) it is) are
+    dropped, and only the CS tooth spaces around the rest are built and intersected with
+    manifold3d."""
 
     def __init__(self, sol, kinematics=None):
         self.sol = sol
@@ -263,10 +264,17 @@ class QuickChecker:
         dense = sol.cs_outline if d["circular_spline.profile"] != "involute" else pitch
         th = np.arctan2(dense[:, 0], dense[:, 1])
         self.polar = (th, np.hypot(*dense.T)) if np.all(np.diff(th) > 0) else None
-        self.margin = 0.002 * d.module
+        self.r_cs_tip = float(np.hypot(*pitch.T).min())
         self.cut = 0.05 * d.module
         self.tooth = tooth_polygon(sol)
-        self.r_cs_tip = float(np.hypot(*pitch.T).min())
+        # a CS corner can poke through an FS polygon edge whose two ends stay outside the CS, by
+        # up to about half the edge; those ends then lie within one edge length of the CS: the
+        # cull keeps every tooth with a vertex that close (and at least 0.002 m)
+        t = self.tooth
+        r = np.hypot(t[:, 0], t[:, 1] + sol.profile.r_m)
+        edge = np.hypot(*np.diff(t, axis=0).T)
+        working = r[1:] >= self.r_cs_tip - d.w0 - self.cut
+        self.margin = max(0.002 * d.module, float(edge[working].max()) if working.any() else 0.0)
         self.r_out = sol.cs_root_radius + 2 * d.module
 
     def _cs_runs(self, spaces):

@@ -28,6 +28,7 @@ from 0 to ``phi``; :meth:`Kinematics.cs_pose` gives the tooth pose in the CS fra
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,6 +67,9 @@ class CSPose:
     gamma: np.ndarray
     Phi: np.ndarray
     dPhi: np.ndarray
+
+
+_MEMO_LOCK = threading.Lock()
 
 
 class Kinematics:
@@ -190,15 +194,18 @@ class Kinematics:
         arrays of 1000 values and more are memoised (by their bytes; the poses are read only)."""
         phi = np.asarray(phi, float)
         if phi.size >= 1000:
-            memo = self.__dict__.setdefault("_cs_memo", {})
-            key = (phi.shape, hash(phi.tobytes()))
-            hit = memo.get(key)
+            key = (phi.shape, phi.tobytes())
+            with _MEMO_LOCK:
+                memo = self.__dict__.setdefault("_cs_memo", {})
+                hit = memo.get(key)
             if hit is None:
-                hit = memo[key] = self._cs_pose(phi)
+                hit = self._cs_pose(np.array(phi))            # its own copy of phi
                 for arr in (hit.phi, hit.p, hit.dp, hit.gamma, hit.Phi, hit.dPhi):
                     arr.flags.writeable = False
-                while len(memo) > 4:
-                    memo.pop(next(iter(memo)))
+                with _MEMO_LOCK:
+                    memo[key] = hit
+                    while len(memo) > 4:
+                        memo.pop(next(iter(memo)), None)
             return hit
         return self._cs_pose(phi)
 

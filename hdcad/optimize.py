@@ -59,8 +59,9 @@ def tooth_thicknesses(sol) -> dict:
     * ``fs_tip_land``: flexspline top land; ``cs_tip_land``: circular-spline top land;
     * ``fs_root``: flexspline tooth at the radius the CS tip reaches on it (CS tip radius less
       w0, the deepest contact at the major axis); ``cs_root``: circular-spline tooth at the radius
-      the deformed FS tip reaches (FS tip radius plus w0);
-    * ``radial_clearance``: CS root radius less the deformed FS tip's largest radius."""
+      the deformed FS tip reaches;
+    * ``radial_clearance``: the CS outline's largest radius (its root) less the largest radius
+      any point of the moved FS tooth top reaches over half a wave-generator turn."""
     d = sol.design
     prof = sol.profile
     _, flank = prof.sample(200)
@@ -78,14 +79,20 @@ def tooth_thicknesses(sol) -> dict:
     on_tip = cr <= sol.cs_tip_radius + 1e-9
     space_tip = ca[~on_tip].max() if (~on_tip).any() else half_pitch
     cs_tip_land = 2 * sol.cs_tip_radius * (half_pitch - float(space_tip))
-    # deformed FS tip: the largest radius a tooth tip reaches over the wave generator's turn
-    phi = np.linspace(0, math.pi, 721)
-    rho = sol.kinematics.pose(phi).rho
-    fs_reach = float(rho.max()) + (prof.tip_radius - prof.r_m)
+    # the deformed FS tooth: the largest radius any point of its top reaches (tilt included) over
+    # half a wave-generator turn, measured on the moved outline, against the CS outline's root
+    from .conjugate import to_cs
+    phi = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 721)
+    top = pts[r >= prof.tip_radius - 0.25 * d.module] - np.array([0.0, prof.r_m])
+    land = np.linspace(-float(a[-1]), float(a[-1]), 9)
+    land = prof.tip_radius * np.stack([np.sin(land), np.cos(land)], axis=1) - np.array([0.0, prof.r_m])
+    top = np.vstack([top, top * np.array([-1.0, 1.0]), land])
+    moved = to_cs(top[:, None, :], sol.kinematics.cs_pose(phi))
+    fs_reach = float(np.hypot(moved[..., 0], moved[..., 1]).max())
     deep = cr >= min(fs_reach, cr.max())
     cs_root = 2 * fs_reach * (half_pitch - float(ca[deep].max()))
     return {"fs_tip_land": fs_tip_land, "cs_tip_land": cs_tip_land, "fs_root": fs_root,
-            "cs_root": cs_root, "radial_clearance": sol.cs_root_radius - fs_reach}
+            "cs_root": cs_root, "radial_clearance": float(cr.max()) - fs_reach}
 
 
 def evaluate(sol, limits: Limits = Limits(), check: bool = True) -> dict:
@@ -171,14 +178,16 @@ def parse_param(design: Design, spec: str) -> tuple[str, float, float]:
 # --- the search -------------------------------------------------------------------------------
 class Problem:
     """Picklable objective for the worker processes: ``x`` (one value per key) -> penalised
-    score.  Infeasible points score ``PENALTY`` plus their total violation; impossible designs
-    ``2 PENALTY``."""
+    score.  Infeasible points score ``penalty`` (above every feasible score) plus their total
+    violation; impossible designs ``2 penalty``."""
 
     def __init__(self, design: Design, keys, weights, limits: Limits):
         self.values = design.values
         self.keys = list(keys)
         self.weights = dict(weights)
         self.limits = limits
+        # above every feasible score (a gap is at most 180 deg): infeasible never beats feasible
+        self.penalty = PENALTY + 180.0 * self.weights.get("gap", 0.0)
 
     def design(self, x) -> Design:
         from .design import _nest, design_from_dict
@@ -195,10 +204,10 @@ class Problem:
     def __call__(self, x) -> float:
         ev = self.evaluate(x)
         if ev is None:
-            return 2 * PENALTY
+            return 2 * self.penalty
         violation = sum(-v for v in ev["margins"].values() if v < 0)
         if violation > 0:
-            return PENALTY + violation
+            return self.penalty + violation
         return score(ev, self.weights)
 
 
@@ -240,6 +249,11 @@ def optimize(design: Design, params: list[tuple[str, float, float]] | None = Non
     if design.profile_type != "double-circular-arc":
         raise DesignError("flexspline.tooth.profile", "optimisation varies the double-circular-arc "
                           "coefficients; this design has another profile")
+    if design["circular_spline.profile"] != "conjugate":
+        raise DesignError("circular_spline.profile", "optimisation shapes the conjugate circular "
+                          "spline; this design has a standard involute CS")
+    from .solver import solve
+    solve(design)                                  # an unsolvable start fails here, before the search
     params = params or [(k, lo, hi) for k, (lo, hi) in DEFAULT_PARAMS.items()]
     keys = [k for k, _, _ in params]
     bounds = [(lo, hi) for _, lo, hi in params]
@@ -277,7 +291,7 @@ def optimize(design: Design, params: list[tuple[str, float, float]] | None = Non
         if bar is not None and hasattr(bar, "close"):
             bar.close()
     x, fx = list(res.x), float(res.fun)
-    if polish and fx < PENALTY:
+    if polish and fx < prob.penalty:
         def local(z):
             count[0] += 1
             return prob(z)
@@ -288,7 +302,7 @@ def optimize(design: Design, params: list[tuple[str, float, float]] | None = Non
             x, fx = list(loc.x), float(loc.fun)
     after_ev = prob.evaluate(x)
     notes = []
-    if fx >= PENALTY:
+    if not _feasible(after_ev):
         notes.append("no candidate met every constraint; the design is unchanged")
         x, fx, after_ev = x0, s0, ev0
     elif s0 <= fx:                                 # never return something worse than the start

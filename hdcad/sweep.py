@@ -164,8 +164,12 @@ def _run_dask(jobs, address: str, progress: bool):
         futures = client.map(_evaluate, jobs, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
         results = [None] * len(jobs)
-        for fut in progress_bar(as_completed(futures), progress, "sweep (dask)", "pt", len(jobs)):
-            results[index[fut.key]] = fut.result()
+        try:
+            for fut in progress_bar(as_completed(futures), progress, "sweep (dask)", "pt", len(jobs)):
+                results[index[fut.key]] = fut.result()
+        except ImportError as exc:
+            raise DesignError("", f"--scheduler {address}: the Dask workers cannot import "
+                              f"{exc.name or exc}; install hdcad on every worker") from None
     return results
 
 

@@ -139,9 +139,22 @@ def test_save_reopen_recompute(headless):
     assert r["fs_volume_after_face_change"] < headless["volumes"]["flexspline"][0]
 
 
+def test_wave_generator_turns_with_the_angle(headless):
+    w = headless["wg_turn"]
+    assert abs(w["y0"] - w["x0"]) > 1.0                      # elliptical: longer along the major axis
+    assert w["x90"] == pytest.approx(w["y0"], abs=0.05) and w["y90"] == pytest.approx(w["x0"], abs=0.05)
+    assert w["placement_angle"] == pytest.approx(0.0, abs=1e-12)   # the geometry turned, not the object
+
+
+def test_undo_restores_shape_and_properties(headless):
+    u = headless["undo"]
+    assert u["changed"] < u["before"]
+    assert u["face"] == pytest.approx(11.0) and u["after_undo"] == pytest.approx(u["before"], rel=1e-9)
+
+
 def test_deformed_flexspline(headless):
     d = headless["deformed"]
-    assert d["valid"] and d["wg_rotated"]
+    assert d["valid"] and d["wg_valid"]
     # an inextensible rim keeps its cross-section area when the wave generator deforms it
     assert d["volume"] == pytest.approx(d["rim_volume"], rel=1e-3)
     # and is elliptical: its diameter along the major axis exceeds the one across it by 4 w0
@@ -161,6 +174,7 @@ def test_deformed_teeth_mesh_with_the_circular_spline(headless):
 def test_profile_swap_template_and_export(headless):
     inv = headless["involute"]
     assert inv["has_pressure"] and not inv["has_zeta"] and inv["status"] == "ok" and inv["valid"]
+    assert inv["thickness"] == pytest.approx(1.5708)          # the involute default, not DCA's 1.18
     assert headless["template_roundtrip"] and headless["template_status"] == "ok"
     assert headless["template_fs_valid"]
     assert "no template named 'no-such-template'" in headless["bad_template"]
@@ -178,6 +192,23 @@ def test_inside_a_partdesign_body(headless):
     for role, body in (("flexspline", "Body"), ("circular spline", "CircularSplineBody"),
                        ("wave generator", "WaveGeneratorBody")):
         assert b[role] == ["PartDesign::FeaturePython", True, body]
+    assert "allowed scope" not in headless["_log"]           # the global link to the design object
+    f = headless["base_feature"]
+    assert f["base"] == "Box" and f["valid"]
+    assert f["with_box"] == pytest.approx(f["ring"] + 1000.0, rel=1e-6)       # fused onto the cube
+    assert f["with_longer_box"] == pytest.approx(f["ring"] + 2000.0, rel=1e-6)  # and follows it
+
+
+def test_hat_flexspline(headless):
+    pytest.importorskip("build123d")
+    from hdcad.build123d_parts import flexspline_solid
+    from hdcad.design import design_from_dict
+    from hdcad.dimensions import part_geometry
+    from hdcad.solver import solve
+    h = headless["hat"]
+    assert h["valid"] and h["solids"] == 1
+    ref = flexspline_solid(part_geometry(solve(design_from_dict({"flexspline": {"style": "hat"}}))))
+    assert h["volume"] == pytest.approx(ref.volume, rel=5e-3)
 
 
 def test_gui_workbench_commands_toolbar_screenshot(freecad_home):

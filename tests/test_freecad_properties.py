@@ -20,6 +20,9 @@ class FakeObject:
     def addProperty(self, kind, name, group, tip):
         self.PropertiesList.append(name)
 
+    def setDocumentationOfProperty(self, name, text):
+        pass
+
     def removeProperty(self, name):
         self.PropertiesList.remove(name)
         delattr(self, name)

@@ -73,9 +73,12 @@ def test_constraints_hold_on_the_result_independently(result):
     a = _circle_crossings(cs, sol.cs_tip_radius + 1e-7)
     land = sol.cs_tip_radius * (2 * math.pi / sol.design.z2 - (a[-1] - a[0]))
     assert land >= lim.min_tip_land * m
-    # radial clearance of the deformed FS tip at the major axis
-    reach = sol.design.w0 + sol.profile.tip_radius
-    assert sol.cs_root_radius - reach >= lim.min_clearance * m * 0.999
+    # radial clearance: every deformed tooth of the assembly (4 positions over a pitch) against
+    # the deepest point of the CS outline
+    from hdcad.outlines import deformed_teeth
+    reach = max(float(np.hypot(*np.vstack(deformed_teeth(sol, p)).T).max())
+                for p in np.linspace(0, 2 * math.pi / sol.design.z1, 4, endpoint=False))
+    assert float(np.hypot(*sol.cs_outline.T).max()) - reach >= lim.min_clearance * m * 0.999
 
 
 def test_same_seed_same_result_serial_or_parallel():

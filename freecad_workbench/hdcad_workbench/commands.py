@@ -23,14 +23,26 @@ def _active_body():
         return None
 
 
-def _selected_design():
-    """The design object of the selection, else the only one in the active document."""
+def _is_design(obj) -> bool:
+    return isinstance(getattr(obj, "Proxy", None), F.DesignFeature)
+
+
+def _picked_design():
+    """The design object of the selection (itself or one of its parts), else None."""
     for obj in Gui.Selection.getSelection():
-        if isinstance(getattr(obj, "Proxy", None), F.DesignFeature):
+        if _is_design(obj):
             return obj
         link = getattr(obj, "Design", None)
-        if link is not None:
+        if link is not None and _is_design(link):
             return link
+    return None
+
+
+def _selected_design():
+    """The design object of the selection, else the only one in the active document."""
+    picked = _picked_design()
+    if picked is not None:
+        return picked
     doc = App.ActiveDocument
     found = F.find_design_objects(doc) if doc else []
     return found[0] if len(found) == 1 else None
@@ -59,7 +71,10 @@ def _new_set(design=None):
         objs = F.make_set(doc, design, body=_active_body())
     finally:
         doc.commitTransaction()
-    App.Console.PrintMessage(F.domains_text(objs["design"]) + "\n")
+    try:
+        App.Console.PrintMessage(F.domains_text(objs["design"]) + "\n")
+    except DesignError:
+        pass                      # the design object has reported it; the set stays to be fixed
     _fit()
     return objs
 
@@ -122,7 +137,7 @@ class LoadDesign(_Command):
         except DesignError as exc:
             App.Console.PrintError(f"Harmonic drive: {exc}\n")
             return
-        obj = _selected_design()
+        obj = _picked_design()          # only an explicitly selected set is overwritten
         if obj is None:
             _new_set(design)
         else:
@@ -162,10 +177,15 @@ class ToggleDeformed(_Command):
         obj = _need_design()
         if obj is None:
             return
-        for part in obj.InList:
-            if getattr(part, "Role", "") == "flexspline":
-                part.ShowDeformed = not part.ShowDeformed
-        obj.Document.recompute()
+        doc = obj.Document
+        doc.openTransaction("Toggle deformed flexspline")
+        try:
+            for part in obj.InList:
+                if getattr(part, "Role", "") == "flexspline":
+                    part.ShowDeformed = not part.ShowDeformed
+        finally:
+            doc.commitTransaction()
+        doc.recompute()
 
 
 class CheckInterference(_Command):
@@ -204,7 +224,11 @@ class ShowDomains(_Command):
             App.Console.PrintError(F.describe_error(obj, exc) + "\n")
             return
         if not any(getattr(o, "Zone", None) for o in obj.InList):
-            F.make_domains(obj)
+            obj.Document.openTransaction("Show conjugate domains")
+            try:
+                F.make_domains(obj)
+            finally:
+                obj.Document.commitTransaction()
 
 
 COMMANDS = {"HarmonicDrive_CreateSet": CreateSet, "HarmonicDrive_FromTemplate": FromTemplate,

@@ -115,12 +115,30 @@ class DesignFeature:
                 ("Status", "App::PropertyString", "'ok' or the reason the last change was refused")):
             obj.addProperty(kind, name, RESULTS, tip)
             obj.setEditorMode(name, 1)
+        obj.addProperty("App::PropertyString", "AppliedToothProfile", RESULTS,
+                        "the tooth profile whose properties the object holds", 4)   # hidden
         if design is not None:
             props.set_from_design(obj, design)
+        obj.AppliedToothProfile = str(obj.ToothProfile)
 
     def onChanged(self, obj, prop):
-        if prop == "ToothProfile" and not _restoring(obj) and "Status" in obj.PropertiesList:
-            props.swap_tooth_properties(obj, str(obj.ToothProfile))
+        """A new ToothProfile swaps the tooth properties (not while the document is restored or
+        an undo/redo replays its own property changes)."""
+        if prop != "ToothProfile" or _restoring(obj) or getattr(obj.Document, "Transacting", False):
+            return
+        if "AppliedToothProfile" not in obj.PropertiesList:
+            return                                      # still being set up
+        profile = str(obj.ToothProfile)
+        if profile != obj.AppliedToothProfile:
+            props.swap_tooth_properties(obj, profile)
+            obj.AppliedToothProfile = profile
+
+    def onDocumentRestored(self, obj):
+        """A file from an older hdcad lacks the keys added since: add them with defaults."""
+        props.add_properties(obj, str(obj.ToothProfile))
+        if "AppliedToothProfile" not in obj.PropertiesList:
+            obj.addProperty("App::PropertyString", "AppliedToothProfile", RESULTS, "", 4)
+            obj.AppliedToothProfile = str(obj.ToothProfile)
 
     def execute(self, obj):
         try:
@@ -191,9 +209,12 @@ class PartFeature:
     def __init__(self, obj, role, design_obj):
         obj.Proxy = self
         self.role = role
-        self._key = None
-        obj.addProperty("App::PropertyLink", "Design", "Harmonic drive",
+        # a global link: parts inside PartDesign Bodies link to the design at the document root
+        obj.addProperty("App::PropertyLinkGlobal", "Design", "Harmonic drive",
                         "the harmonic-drive design object this part is built from")
+        # the inputs the shape was built from: saved and undone together with the Shape
+        obj.addProperty("App::PropertyString", "BuildKey", "Harmonic drive",
+                        "digest of the dimensions the shape was built from", 4 | 8)
         obj.addProperty("App::PropertyString", "Role", "Harmonic drive", "which part of the set")
         obj.Role = role
         obj.setEditorMode("Role", 1)
@@ -216,6 +237,9 @@ class PartFeature:
             extra = [sol.design.to_toml(), angle]
         if self.role == "wave generator":
             extra = [angle, bool(obj.IncludeBearing)]
+        base = getattr(obj, "BaseFeature", None)
+        if base is not None:
+            extra.append([base.Name, base.Shape.hashCode() if not base.Shape.isNull() else 0])
         return _digest(fields, extra)
 
     def build(self, obj, sol, g):
@@ -232,9 +256,10 @@ class PartFeature:
         if obj.IncludeBearing:
             extra = [s for k, s in solids.items() if k != "wave generator"]
             shape = Part.makeCompound([shape] + extra)
-        shape.rotate(App.Vector(0, 0, 0), App.Vector(0, 0, 1),
-                     float(obj.Design.WaveGeneratorAngle.Value))
-        return shape
+        # turn the geometry itself (a shape's own placement is replaced by the object's)
+        turn = App.Placement(App.Vector(0, 0, 0), App.Rotation(App.Vector(0, 0, 1),
+                                                               float(obj.Design.WaveGeneratorAngle.Value)))
+        return _turned(shape, turn)
 
     def execute(self, obj):
         if obj.Design is None:
@@ -247,24 +272,38 @@ class PartFeature:
                                  "last valid shape\n")
             return
         key = self._signature(obj, sol, g)
-        if key == self._key and not obj.Shape.isNull():
+        if key == obj.BuildKey and not obj.Shape.isNull():
             return
-        shape = self.build(obj, sol, g)
-        base = getattr(obj, "BaseFeature", None)
-        if base is not None and not base.Shape.isNull():
-            shape = base.Shape.fuse(shape)
+        try:
+            shape = self.build(obj, sol, g)
+            base = getattr(obj, "BaseFeature", None)
+            if base is not None and not base.Shape.isNull():
+                shape = base.Shape.fuse(shape)
+            if not shape.isValid():
+                raise RuntimeError("the built shape is not valid")
+        except Exception as exc:                  # OCC failures: report, keep the last shape
+            _error(f"Harmonic drive part '{obj.Label}': building the {self.role} failed ({exc}); "
+                   "it keeps its last valid shape")
+            return
         obj.Shape = shape
-        self._key = key
+        obj.BuildKey = key
 
     def onDocumentRestored(self, obj):
-        self._key = None
+        if "BuildKey" not in obj.PropertiesList:
+            obj.addProperty("App::PropertyString", "BuildKey", "Harmonic drive", "", 4 | 8)
 
     def __getstate__(self):
         return {"role": self.role}
 
     def __setstate__(self, state):
         self.role = state["role"]
-        self._key = None
+
+
+def _turned(shape, placement):
+    """A copy of ``shape`` with its geometry moved by ``placement``."""
+    out = shape.copy()
+    out.transformShape(placement.toMatrix(), True)
+    return out
 
 
 class DomainFeature:
@@ -275,7 +314,7 @@ class DomainFeature:
     def __init__(self, obj, zone, design_obj):
         obj.Proxy = self
         self.zone = zone
-        obj.addProperty("App::PropertyLink", "Design", "Harmonic drive", "design object")
+        obj.addProperty("App::PropertyLinkGlobal", "Design", "Harmonic drive", "design object")
         obj.addProperty("App::PropertyString", "Zone", "Harmonic drive", "engagement or ingression")
         obj.Zone = zone
         obj.setEditorMode("Zone", 1)
@@ -351,8 +390,9 @@ class ViewProviderDesign(_ViewProvider):
 
     def claimChildren(self):
         obj = getattr(self, "Object", None)
+        # parts inside PartDesign Bodies belong to their Body in the tree
         return [o for o in (obj.InList if obj else []) if getattr(o, "Design", None) == obj
-                and o.TypeId != "PartDesign::Body"]
+                and o.getParentGeoFeatureGroup() is None]
 
 
 class ViewProviderPart(_ViewProvider):
@@ -420,10 +460,17 @@ def load_design(path=None, template=None):
 
 
 def apply_design(design_obj, design, recompute=True) -> None:
-    """Write a design into an existing design object (its parts follow on recompute)."""
-    props.set_from_design(design_obj, design)
+    """Write a design into an existing design object (its parts follow on recompute); one undo
+    step."""
+    doc = design_obj.Document
+    doc.openTransaction("Load harmonic drive design")
+    try:
+        props.set_from_design(design_obj, design)
+        design_obj.AppliedToothProfile = design.profile_type
+    finally:
+        doc.commitTransaction()
     if recompute:
-        design_obj.Document.recompute()
+        doc.recompute()
 
 
 def export_design(design_obj, path) -> str:

@@ -181,11 +181,19 @@ def add_properties(obj, profile: str, only_tooth: bool = False) -> None:
 
 
 def swap_tooth_properties(obj, profile: str) -> None:
-    """Remove the tooth properties of other profiles, add this profile's (defaults)."""
-    wanted = {s.name for s in specs(profile) if s.table == "flexspline.tooth" and s.key != "profile"}
+    """Remove the tooth properties of other profiles and give this profile's their defaults and
+    tooltips (names shared between profiles, such as ``ThicknessCoefficient``, are reset too:
+    the same as a design file that names only the profile)."""
+    tooth = [s for s in specs(profile) if s.table == "flexspline.tooth" and s.key != "profile"]
+    wanted = {s.name for s in tooth}
     for name in tooth_property_names() - wanted:
         if name in obj.PropertiesList:
             obj.removeProperty(name)
+    for spec in tooth:
+        if spec.name in obj.PropertiesList:
+            setattr(obj, spec.name, spec.default)
+            if hasattr(obj, "setDocumentationOfProperty"):
+                obj.setDocumentationOfProperty(spec.name, spec.tooltip)
     add_properties(obj, profile, only_tooth=True)
 
 
@@ -206,7 +214,7 @@ def set_from_design(obj, design) -> None:
     profile = design.profile_type
     if str(obj.ToothProfile) != profile:
         obj.ToothProfile = profile
-        swap_tooth_properties(obj, profile)
+    swap_tooth_properties(obj, profile)
     for spec in specs(profile):
         value = design[spec.dotted]
         if spec.type == "App::PropertyInteger":

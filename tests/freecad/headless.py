@@ -101,9 +101,36 @@ try:
     d.WaveGeneratorAngle = 7.0
     fs.ShowDeformed = True
     doc.recompute()
+    wg = doc.getObject("WaveGenerator")
     res["deformed"] = {"valid": fs.Shape.isValid(), "volume": vol(fs), "rim_volume": float(rim.Volume),
                        "bbox": [fs.Shape.BoundBox.XLength, fs.Shape.BoundBox.YLength],
-                       "wg_rotated": doc.getObject("WaveGenerator").Shape.isValid()}
+                       "wg_valid": wg.Shape.isValid()}
+    # the wave generator turns with the angle: a quarter turn swaps its extents across the axes
+    d.WaveGeneratorAngle = 0.0
+    doc.recompute()
+    bb0 = wg.Shape.BoundBox
+    d.WaveGeneratorAngle = 90.0
+    doc.recompute()
+    bb90 = wg.Shape.BoundBox
+    res["wg_turn"] = {"x0": bb0.XLength, "y0": bb0.YLength, "x90": bb90.XLength, "y90": bb90.YLength,
+                      "placement_angle": float(wg.Placement.Rotation.Angle)}
+    d.WaveGeneratorAngle = 7.0
+    doc.recompute()
+
+    # undo restores the properties and the shapes together; a recompute then keeps them
+    doc.UndoMode = 1
+    fs.ShowDeformed = False
+    doc.recompute()
+    fs_before = vol(fs)
+    doc.openTransaction("face width")
+    d.FaceWidth = 9.0
+    doc.commitTransaction()
+    doc.recompute()
+    fs_changed = vol(fs)
+    doc.undo()
+    doc.recompute()
+    res["undo"] = {"before": fs_before, "changed": fs_changed, "after_undo": vol(fs),
+                   "face": float(d.FaceWidth.Value)}
 
     # the deformed teeth against the circular spline, with FreeCAD's own booleans (2-D faces at
     # a non-trivial wave-generator angle): conjugate teeth touch, a 20 % larger w0 overlaps
@@ -126,6 +153,7 @@ try:
     doc.recompute()
     res["involute"] = {"has_pressure": "PressureAngle" in d.PropertiesList,
                        "has_zeta": "TangentInclination" in d.PropertiesList,
+                       "thickness": float(d.ThicknessCoefficient),
                        "status": d.Status, "valid": doc.getObject("CircularSpline").Shape.isValid()}
 
     # template -> design object -> TOML -> design
@@ -159,6 +187,26 @@ try:
     res["body"] = {k: [o.TypeId, o.Shape.isValid() if k != "design" else None,
                        o.getParentGeoFeatureGroup().Name if k != "design" and o.getParentGeoFeatureGroup() else None]
                    for k, o in objs3.items()}
+
+    # a Body that already has a feature: the flexspline is fused onto it and follows its changes
+    doc4 = App.newDocument("base")
+    body4 = doc4.addObject("PartDesign::Body", "Body")
+    box = body4.newObject("PartDesign::AdditiveBox", "Box")      # 10 mm cube inside the bore
+    doc4.recompute()
+    objs4 = F.make_set(doc4, design_from_dict({"flexspline": {"style": "ring"}}), body=body4)
+    fs4 = objs4["flexspline"]
+    v_with_box = vol(fs4)
+    box.Length = 20.0
+    doc4.recompute()
+    res["base_feature"] = {"base": fs4.BaseFeature.Name if fs4.BaseFeature else None,
+                           "with_box": v_with_box, "with_longer_box": vol(fs4),
+                           "ring": vol(objs3["flexspline"]), "valid": fs4.Shape.isValid()}
+
+    # hat style
+    doc5 = App.newDocument("hat")
+    objs5 = F.make_set(doc5, design_from_dict({"flexspline": {"style": "hat"}}))
+    res["hat"] = {"valid": objs5["flexspline"].Shape.isValid(), "volume": vol(objs5["flexspline"]),
+                  "solids": len(objs5["flexspline"].Shape.Solids)}
     res["ok"] = True
 except Exception:
     res["error"] = traceback.format_exc()
