@@ -242,12 +242,24 @@ def _decimated(outline, spacing: float, corner_deg: float = 0.5):
     return outline[keep]
 
 
+def _refined(tooth, spacing, r_min, r_m):
+    """The tooth polygon (tooth frame) with extra points on its edges longer than ``spacing``
+    that reach radius ``r_min`` (gear frame); every vertex kept."""
+    r = np.hypot(tooth[:, 0], tooth[:, 1] + r_m)
+    seg = np.hypot(*np.diff(tooth, axis=0).T)
+    k = np.where((np.maximum(r[:-1], r[1:]) >= r_min) & (seg > spacing),
+                 np.ceil(seg / spacing).astype(int), 1)
+    parts = [tooth[i] + (np.arange(k[i]) / k[i])[:, None] * (tooth[i + 1] - tooth[i])
+             for i in range(len(tooth) - 1)]
+    return np.vstack(parts + [tooth[-1:]])
+
+
 class QuickChecker:
     """Overlap-only 2-D check for sweeps and optimisation (the interference flag and depth of
-    :func:`check_2d`, without clearance and backlash).  Every tooth is deformed; those with no
-    vertex within one polygon edge of the CS space (read as the polar graph r(theta) it is) are
-    dropped, and only the CS tooth spaces around the rest are built and intersected with
-    manifold3d."""
+    :func:`check_2d`, without clearance and backlash).  Every tooth is deformed; those that stay
+    more than 0.004 m clear of the CS space (read as the polar graph r(theta) it is) at points at
+    most 0.004 m apart along their working outline are dropped, and only the CS tooth spaces
+    around the rest are built and intersected with manifold3d."""
 
     def __init__(self, sol, kinematics=None):
         self.sol = sol
@@ -266,15 +278,19 @@ class QuickChecker:
         self.polar = (th, np.hypot(*dense.T)) if np.all(np.diff(th) > 0) else None
         self.r_cs_tip = float(np.hypot(*pitch.T).min())
         self.cut = 0.05 * d.module
+        # a CS corner can poke through an FS polygon edge whose two ends stay outside the CS;
+        # those ends then lie within one edge length of it.  The cull keeps a tooth with a vertex
+        # within ``fine`` of the CS; one whose vertices come within its longest working edge
+        # (``margin``) is kept if its outline refined to points ``fine`` apart comes within ``fine``
         self.tooth = tooth_polygon(sol)
-        # a CS corner can poke through an FS polygon edge whose two ends stay outside the CS, by
-        # up to about half the edge; those ends then lie within one edge length of the CS: the
-        # cull keeps every tooth with a vertex that close (and at least 0.002 m)
+        self.fine = 0.004 * d.module
+        r_work = self.r_cs_tip - d.w0 - self.cut
+        self.tooth_fine = _refined(self.tooth, self.fine, r_work, sol.profile.r_m)
         t = self.tooth
         r = np.hypot(t[:, 0], t[:, 1] + sol.profile.r_m)
         edge = np.hypot(*np.diff(t, axis=0).T)
-        working = r[1:] >= self.r_cs_tip - d.w0 - self.cut
-        self.margin = max(0.002 * d.module, float(edge[working].max()) if working.any() else 0.0)
+        working = np.maximum(r[:-1], r[1:]) >= r_work
+        self.margin = max(self.fine, float(edge[working].max()) if working.any() else 0.0)
         self.r_out = sol.cs_root_radius + 2 * d.module
 
     def _cs_runs(self, spaces):
@@ -319,11 +335,16 @@ class QuickChecker:
         if self.polar is None:
             idx = np.arange(self.z1)
         else:
-            th = np.arctan2(teeth[..., 0], teeth[..., 1])
-            step = 2 * math.pi / self.z2
-            rel = th - np.round(th / step) * step
-            pen = r - np.interp(rel, *self.polar)
-            idx = np.nonzero(pen.max(axis=1) > -self.margin)[0]
+            pen = self._penetration(teeth, r).max(axis=1)
+            idx = np.nonzero(pen > -self.fine)[0]
+            # vertices within one edge of the CS but not within ``fine``: a CS corner could poke
+            # between two of them; test the refined outline (points ``fine`` apart) of those
+            maybe = np.nonzero((pen > -self.margin) & (pen <= -self.fine))[0]
+            if maybe.size:
+                dense = deformed_teeth_array(self.sol, phi0, self.tooth_fine, self.kin, maybe)
+                rr = np.hypot(dense[..., 0], dense[..., 1])
+                near = self._penetration(dense, rr).max(axis=1) > -self.fine
+                idx = np.sort(np.concatenate([idx, maybe[near]]))
         above = r > self.r_cs_tip - self.cut
         out = []
         for i in idx:
@@ -333,6 +354,13 @@ class QuickChecker:
             lo, hi = max(hit[0] - 1, 0), min(hit[-1] + 2, teeth.shape[1])
             out.append(teeth[i, lo:hi])
         return out
+
+    def _penetration(self, pts, r):
+        """How far points lie beyond the CS space's polar graph r(theta) (> 0: in CS material)."""
+        th = np.arctan2(pts[..., 0], pts[..., 1])
+        step = 2 * math.pi / self.z2
+        rel = th - np.round(th / step) * step
+        return r - np.interp(rel, *self.polar)
 
     def run(self, phis) -> list[tuple[float, float]]:
         """``(overlap area, max overlap depth)`` at each wave-generator position; the CS spaces

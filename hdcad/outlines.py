@@ -162,11 +162,13 @@ def deformed_teeth(sol, phi0: float, kinematics=None, rim_overlap: float = 0.1,
     return list(deformed_teeth_array(sol, phi0, tooth, kinematics))
 
 
-def deformed_teeth_array(sol, phi0: float, tooth: np.ndarray, kinematics=None) -> np.ndarray:
-    """:func:`deformed_teeth` as one ``(z1, n_points, 2)`` array, for a given tooth polygon."""
+def deformed_teeth_array(sol, phi0: float, tooth: np.ndarray, kinematics=None,
+                         teeth=None) -> np.ndarray:
+    """:func:`deformed_teeth` as one ``(z1, n_points, 2)`` array, for a given tooth polygon;
+    ``teeth``: only these tooth indices (in that order)."""
     kin = kinematics or sol.kinematics
     z1, z2 = sol.design.z1, sol.design.z2
-    k = np.arange(z1)
+    k = np.arange(z1) if teeth is None else np.asarray(teeth, int)
     phis = phi0 + 2 * math.pi * k / z1
     pose = kin.cs_pose(phis)
     pts = to_cs(tooth[:, None, :], pose)                     # (n_pts, z1, 2)
