@@ -136,7 +136,8 @@ def flexspline_solid(g: PartGeometry) -> "Part.Solid":
     solid = Part.Solid(shell)
     if solid.Volume < 0:
         solid.reverse()
-    if not (shell.isClosed() and solid.isValid()):      # sewing failed: the slow, sure boolean
+    if not shell.isClosed():            # sewing left a gap: the slow, sure boolean instead
+        # (isClosed costs milliseconds; a full isValid of the 160-tooth solid 0.3 s)
         full = g.fs_body_section()
         pts = [V(float(r), 0.0, float(z)) for r, z in full]
         body = Part.Face(Part.makePolygon(pts + [pts[0]])).revolve(O, Z, 360)

@@ -66,3 +66,20 @@ def test_decimated_outline_keeps_ends_and_corners():
     assert (out[0] == path[0]).all() and (out[-1] == path[-1]).all()
     assert any((out == [1.0, 0.0]).all(axis=1))            # the corner survives
     assert 20 <= len(out) <= 24
+
+
+def test_refined_outline_keeps_vertices_and_bounds_working_edges():
+    import numpy as np
+    from hdcad.interference import _refined
+    from hdcad.outlines import tooth_polygon
+    sol = solve(default_design())
+    t = tooth_polygon(sol)
+    r_min = sol.cs_tip_radius - sol.design.w0
+    fine = _refined(t, 0.002, r_min, sol.profile.r_m)
+    # every original vertex is still there, in order
+    hits = [int(np.argmin(np.hypot(*(fine - p).T))) for p in t]
+    assert hits == sorted(hits) and all(np.allclose(fine[h], p) for h, p in zip(hits, t))
+    r = np.hypot(fine[:, 0], fine[:, 1] + sol.profile.r_m)
+    edge = np.hypot(*np.diff(fine, axis=0).T)
+    working = np.maximum(r[:-1], r[1:]) >= r_min
+    assert edge[working].max() <= 0.002 + 1e-12

@@ -279,8 +279,10 @@ class PartFeature:
             base = getattr(obj, "BaseFeature", None)
             if base is not None and not base.Shape.isNull():
                 shape = base.Shape.fuse(shape)
-            if not shape.isValid():
-                raise RuntimeError("the built shape is not valid")
+            # cheap sanity checks (a full isValid of a 160-tooth B-spline solid costs ~1 s; the
+            # tests run it)
+            if shape.isNull() or not shape.Solids:
+                raise RuntimeError("the build gave no solid")
         except Exception as exc:                  # OCC failures: report, keep the last shape
             _error(f"Harmonic drive part '{obj.Label}': building the {self.role} failed ({exc}); "
                    "it keeps its last valid shape")
