@@ -56,6 +56,15 @@ def _need_design():
     return obj
 
 
+def _reporting(fn, obj):
+    """``fn(obj)``, or None after printing a DesignError in the Report view."""
+    try:
+        return fn(obj)
+    except DesignError as exc:
+        App.Console.PrintError(F.describe_error(obj, exc) + "\n")
+        return None
+
+
 def _fit():
     try:
         Gui.ActiveDocument.ActiveView.viewIsometric()
@@ -66,11 +75,8 @@ def _fit():
 
 def _new_set(design=None):
     doc = App.ActiveDocument or App.newDocument("HarmonicDrive")
-    doc.openTransaction("Create harmonic drive")
-    try:
+    with F.transaction(doc, "Create harmonic drive"):
         objs = F.make_set(doc, design, body=_active_body())
-    finally:
-        doc.commitTransaction()
     try:
         App.Console.PrintMessage(F.domains_text(objs["design"]) + "\n")
     except DesignError:
@@ -177,14 +183,10 @@ class ToggleDeformed(_Command):
         obj = _need_design()
         if obj is None:
             return
-        doc = obj.Document
-        doc.openTransaction("Toggle deformed flexspline")
-        try:
+        with F.transaction(obj.Document, "Toggle deformed flexspline") as doc:
             for part in obj.InList:
                 if getattr(part, "Role", "") == "flexspline":
                     part.ShowDeformed = not part.ShowDeformed
-        finally:
-            doc.commitTransaction()
         doc.recompute()
 
 
@@ -199,11 +201,10 @@ class CheckInterference(_Command):
         obj = _need_design()
         if obj is None:
             return
-        try:
-            bad, text = F.check_text(obj)
-        except DesignError as exc:
-            App.Console.PrintError(F.describe_error(obj, exc) + "\n")
+        result = _reporting(F.check_text, obj)
+        if result is None:
             return
+        bad, text = result
         (App.Console.PrintWarning if bad else App.Console.PrintMessage)(text + "\n")
 
 
@@ -218,17 +219,13 @@ class ShowDomains(_Command):
         obj = _need_design()
         if obj is None:
             return
-        try:
-            App.Console.PrintMessage(F.domains_text(obj) + "\n")
-        except DesignError as exc:
-            App.Console.PrintError(F.describe_error(obj, exc) + "\n")
+        text = _reporting(F.domains_text, obj)
+        if text is None:
             return
+        App.Console.PrintMessage(text + "\n")
         if not any(getattr(o, "Zone", None) for o in obj.InList):
-            obj.Document.openTransaction("Show conjugate domains")
-            try:
+            with F.transaction(obj.Document, "Show conjugate domains"):
                 F.make_domains(obj)
-            finally:
-                obj.Document.commitTransaction()
 
 
 COMMANDS = {"HarmonicDrive_CreateSet": CreateSet, "HarmonicDrive_FromTemplate": FromTemplate,

@@ -17,6 +17,7 @@ view; the objects keep their last valid shapes.  Proxies keep no geometry in the
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import math
 import os
@@ -461,16 +462,23 @@ def load_design(path=None, template=None):
     return _load(path)
 
 
+@contextlib.contextmanager
+def transaction(doc, name: str):
+    """One undo step named ``name`` for the document changes made inside the block."""
+    doc.openTransaction(name)
+    try:
+        yield doc
+    finally:
+        doc.commitTransaction()
+
+
 def apply_design(design_obj, design, recompute=True) -> None:
     """Write a design into an existing design object (its parts follow on recompute); one undo
     step."""
     doc = design_obj.Document
-    doc.openTransaction("Load harmonic drive design")
-    try:
+    with transaction(doc, "Load harmonic drive design"):
         props.set_from_design(design_obj, design)
         design_obj.AppliedToothProfile = design.profile_type
-    finally:
-        doc.commitTransaction()
     if recompute:
         doc.recompute()
 
