@@ -182,7 +182,7 @@ class Problem:
     violation; impossible designs ``2 penalty``."""
 
     def __init__(self, design: Design, keys, weights, limits: Limits):
-        self.values = design.values
+        self.base = design
         self.keys = list(keys)
         self.weights = dict(weights)
         self.limits = limits
@@ -190,9 +190,7 @@ class Problem:
         self.penalty = PENALTY + 180.0 * self.weights.get("gap", 0.0)
 
     def design(self, x) -> Design:
-        from .design import _nest, design_from_dict
-        base = design_from_dict(_nest(self.values))
-        return base.with_values({k: float(v) for k, v in zip(self.keys, x)})
+        return self.base.with_values({k: float(v) for k, v in zip(self.keys, x)})
 
     def evaluate(self, x) -> dict | None:
         from .solver import solve
