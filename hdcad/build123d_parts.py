@@ -14,11 +14,7 @@ import math
 
 import build123d as bd
 
-from .dimensions import PartGeometry, part_geometry
-
-COLOURS = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.62),
-           "wave generator": (0.20, 0.45, 0.75), "bearing": (0.75, 0.75, 0.70),
-           "rollers": (0.30, 0.30, 0.35)}
+from .dimensions import PART_COLOURS as COLOURS, PartGeometry, part_geometry
 
 
 def _piece_edges(pieces):

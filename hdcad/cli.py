@@ -19,8 +19,8 @@ def _load(path, template=None):
     if template:
         if path:
             raise DesignError("", "give either a design file or --template, not both")
-        from .templates import template_path
-        return load_design(template_path(template))
+        from .templates import load_template
+        return load_template(template)
     return load_design(path) if path else default_design()
 
 
@@ -283,8 +283,8 @@ def _design_or_template(name):
     from .design import load_design
     if Path(name).exists() or name.endswith(".toml"):
         return load_design(name)
-    from .templates import template_path
-    return load_design(template_path(name))
+    from .templates import load_template
+    return load_template(name)
 
 
 def cmd_compare(args) -> int:

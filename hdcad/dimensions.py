@@ -21,6 +21,12 @@ from .errors import DesignError
 from .outlines import polygon_area, ring_from_pitch, simplify  # noqa: F401 (re-export)
 
 
+# one palette for every back end (B-rep assembly, CadQuery assembly, FreeCAD, report pictures)
+PART_COLOURS = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.62),
+                "wave generator": (0.20, 0.45, 0.75), "bearing": (0.75, 0.75, 0.70),
+                "rollers": (0.30, 0.30, 0.35)}
+
+
 @dataclass
 class Bolts:
     count: int

@@ -170,10 +170,7 @@ class Checker2D:
         pose = self.kin.cs_pose(phis)
         from .conjugate import to_cs
         fl = to_cs(self.flank[:, None, :], pose)                      # (n, z1, 2)
-        turn = 2 * math.pi * np.arange(self.z1) / self.z2
-        c, s = np.cos(turn), np.sin(turn)
-        x, y = fl[..., 0], fl[..., 1]
-        fl = np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+        fl = rotate(fl, 2 * math.pi * np.arange(self.z1) / self.z2)
         clearance = self._distance(fl.reshape(-1, 2)).reshape(fl.shape[:2]).min(axis=0)
         backlash = self._backlash(fl)
         deg = np.degrees(np.angle(np.exp(1j * phis)))
@@ -217,8 +214,7 @@ def check_2d(sol, positions: int = 64, span: str = "pitch", progress=None,
     turn of the wave generator (``span="turn"``: tooth 0 passes ``2 pi z2 / z1`` of material
     angle).  ``kinematics`` runs the as-designed parts with another deformation (off-design)."""
     ch = Checker2D(sol, kinematics)
-    period = _span(sol, span)
-    phis = np.arange(positions) * period / positions
+    phis = positions_over(sol, positions, span)
     results = []
     for phi0 in progress_bar(phis, progress, "interference", "pos"):
         results.append(ch.position(float(phi0)))
@@ -407,10 +403,15 @@ def quick_check(sol, positions: int = 2, kinematics=None) -> tuple[bool, float, 
     """``(interfering, max overlap depth mm, max overlap area mm^2)`` at ``positions``
     wave-generator positions over one tooth pitch (the positions :func:`check_2d` uses)."""
     ch = QuickChecker(sol, kinematics)
-    period = _span(sol, "pitch")
-    res = ch.run(np.arange(positions) * period / positions)
+    res = ch.run(positions_over(sol, positions, "pitch"))
     depth = max(r[1] for r in res)
     return depth > DEPTH_TOL_MM, depth, max(r[0] for r in res)
+
+
+def positions_over(sol, positions: int, span: str = "pitch") -> np.ndarray:
+    """Material angles of tooth 0 for ``positions`` equally spaced wave-generator positions over
+    ``span`` (one FS pitch or one WG turn, end excluded)."""
+    return np.arange(positions) * _span(sol, span) / positions
 
 
 def _span(sol, span):
@@ -520,8 +521,7 @@ def check_3d(sol, positions: int = 64, span: str = "pitch", slices: int = 4, pro
     """Cone-aware 3-D check.  Returns a dict: overlap volume per position and per tooth, the
     depth estimate (volume / flank area of the face) and the verdict."""
     ch = Checker3D(sol, slices, w0_coeff)
-    period = _span(sol, span)
-    phis = np.arange(positions) * period / positions
+    phis = positions_over(sol, positions, span)
     vols, teeth = [], []
     for phi0 in progress_bar(phis, progress, "3-D interference", "pos"):
         v, t = ch.position(float(phi0))

@@ -13,15 +13,9 @@ import math
 
 import numpy as np
 
+from .conjugate import rotate_cw as rotate        # clockwise, broadcasting over the angle
 from .conjugate import to_cs
 from .errors import DesignError
-
-
-def rotate(points, angle):
-    """Rotate ``(..., 2)`` points clockwise by ``angle`` about the origin."""
-    c, s = math.cos(angle), math.sin(angle)
-    x, y = points[..., 0], points[..., 1]
-    return np.stack([x * c + y * s, -x * s + y * c], axis=-1)
 
 
 def polygon_area(poly) -> float:
@@ -172,8 +166,5 @@ def deformed_teeth_array(sol, phi0: float, tooth: np.ndarray, kinematics=None,
     phis = phi0 + 2 * math.pi * k / z1
     pose = kin.cs_pose(phis)
     pts = to_cs(tooth[:, None, :], pose)                     # (n_pts, z1, 2)
-    turn = 2 * math.pi * k / z2                              # each tooth with its CS space
-    c, s = np.cos(turn), np.sin(turn)
-    x, y = pts[..., 0], pts[..., 1]
-    placed = np.stack([x * c + y * s, -x * s + y * c], axis=-1)
+    placed = rotate(pts, 2 * math.pi * k / z2)               # each tooth with its CS space
     return placed.transpose(1, 0, 2)

@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from .conjugate import to_cs
+from .outlines import rotate
 
 CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:0 auto;
@@ -122,8 +123,7 @@ def animation_gif(sol, frames: int = 36, size=(720, 420)) -> bytes:
     pts = to_cs(tooth[:, None, :], pose)
     step = 2 * math.pi / sol.design.z2
     cs = sol.cs_outline
-    ring = np.vstack([np.stack([cs[:, 0] * math.cos(a) + cs[:, 1] * math.sin(a),
-                                -cs[:, 0] * math.sin(a) + cs[:, 1] * math.cos(a)], 1) for a in (-step, 0, step)])
+    ring = np.vstack([rotate(cs, a) for a in (-step, 0, step)])
     deg = np.degrees(roots.phi)
     m = sol.design.module
     ylo, yhi = sol.cs_tip_radius - 0.7 * m, sol.cs_root_radius + 0.25 * m
@@ -163,16 +163,13 @@ def animation_gif(sol, frames: int = 36, size=(720, 420)) -> bytes:
 def render_solids(sol, path, chord_tol_coeff: float = 0.01):
     """Shaded isometric pictures of the parts' watertight meshes (manifold3d), drawn as 2-D
     polygons in depth order (painter's algorithm) with a Lambert light."""
-    from .dimensions import part_geometry
+    from .dimensions import PART_COLOURS as colours, part_geometry
     from .mesh import meshes
     from .plots import _pyplot
     plt = _pyplot()
     from matplotlib.collections import PolyCollection
     g = part_geometry(sol, chord_tol_coeff=chord_tol_coeff)
     parts = meshes(g, tol=0.05 * sol.design.module)
-    colours = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.62),
-               "wave generator": (0.20, 0.45, 0.75), "bearing": (0.75, 0.75, 0.70),
-               "rollers": (0.30, 0.30, 0.35)}
     names = [n for n in ("flexspline", "circular spline", "wave generator") if n in parts]
     fig, axes = plt.subplots(1, len(names), figsize=(5 * len(names), 5))
     az, el = math.radians(35.0), math.radians(30.0)

@@ -32,3 +32,9 @@ def template_path(name: str) -> Path:
         names = ", ".join(n for n, _ in list_templates())
         raise DesignError("", f"no template named {name!r}; known: {names}")
     return path
+
+
+def load_template(name: str):
+    """The design of a template (a :class:`hdcad.Design`); errors name the template or key."""
+    from .design import load_design
+    return load_design(template_path(name))

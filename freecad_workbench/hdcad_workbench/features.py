@@ -25,6 +25,7 @@ from collections import OrderedDict
 
 import FreeCAD as App
 
+from hdcad.dimensions import PART_COLOURS
 from hdcad.errors import DesignError
 
 from . import properties as props
@@ -32,9 +33,7 @@ from . import properties as props
 ROLES = ("flexspline", "circular spline", "wave generator")
 OBJECT_NAMES = {"flexspline": "Flexspline", "circular spline": "CircularSpline",
                 "wave generator": "WaveGenerator"}
-COLOURS = {"flexspline": (0.80, 0.55, 0.20), "circular spline": (0.55, 0.58, 0.62),
-           "wave generator": (0.20, 0.45, 0.75), "engagement": (0.85, 0.15, 0.15),
-           "ingression": (0.15, 0.55, 0.95)}
+COLOURS = {**PART_COLOURS, "engagement": (0.85, 0.15, 0.15), "ingression": (0.15, 0.55, 0.95)}
 RESULTS = "Conjugate solution"
 
 
@@ -455,10 +454,10 @@ def make_domains(design_obj, recompute=True) -> dict:
 
 def load_design(path=None, template=None):
     """A design from a TOML file or a template name (raises DesignError naming the problem)."""
-    from hdcad.design import load_design as _load
     if template:
-        from hdcad.templates import template_path
-        return _load(template_path(template))
+        from hdcad.templates import load_template
+        return load_template(template)
+    from hdcad.design import load_design as _load
     return _load(path)
 
 
