@@ -107,9 +107,7 @@ def cmd_check(args) -> int:
     _check_output_dir(args.output)
     from .solver import build_kinematics, solve
     from .interference import check_2d
-    from .errors import DesignError as _DE
-    if args.positions < 1 or args.positions > 100000:
-        raise _DE("", f"-n/--positions = {args.positions} must lie in [1, 100000]")
+    _whole_in("-n/--positions", args.positions, 1, 100000)
     sol = solve(design)
     kin = None
     if args.w0_coeff is not None:
@@ -229,8 +227,7 @@ def cmd_optimize(args) -> int:
             raise DesignError("", f"{name} = {value:g} must be finite and >= {lo:g}")
     if not 1 <= args.maxiter <= 10000 or not 2 <= args.popsize <= 200:
         raise DesignError("", "--maxiter must lie in [1, 10000] and --popsize in [2, 200]")
-    if not 1 <= args.check_positions <= 64:
-        raise DesignError("", f"--check-positions = {args.check_positions} must lie in [1, 64]")
+    _whole_in("--check-positions", args.check_positions, 1, 64)
     if not 0 <= args.seed < 2 ** 32:
         raise DesignError("", f"--seed = {args.seed} must lie in [0, 2^32)")
     _check_workers(args.workers)
@@ -253,9 +250,15 @@ def cmd_optimize(args) -> int:
     return 0
 
 
+def _whole_in(flag, value, lo, hi):
+    """A bad count on the command line: one line naming the option and its range, exit 2."""
+    if not lo <= value <= hi:
+        raise DesignError("", f"{flag} = {value} must lie in [{lo}, {hi}]")
+
+
 def _check_workers(workers):
-    if workers is not None and not 1 <= workers <= 1024:
-        raise DesignError("", f"--workers = {workers} must lie in [1, 1024]")
+    if workers is not None:
+        _whole_in("--workers", workers, 1, 1024)
 
 
 def _check_output_dir(path):
@@ -290,8 +293,7 @@ def _design_or_template(name):
 def cmd_compare(args) -> int:
     if len(args.designs) < 2:
         raise DesignError("", "give at least two designs to compare (files or template names)")
-    if not 1 <= args.positions <= 1000:
-        raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
+    _whole_in("-n/--positions", args.positions, 1, 1000)
     _check_output_dir(args.output)
     designs = [_design_or_template(n) for n in args.designs]
     from pathlib import Path
@@ -316,8 +318,7 @@ def cmd_compare(args) -> int:
 
 def cmd_report(args) -> int:
     design = _load(args.design, args.template)
-    if not 1 <= args.positions <= 1000:
-        raise DesignError("", f"-n/--positions = {args.positions} must lie in [1, 1000]")
+    _whole_in("-n/--positions", args.positions, 1, 1000)
     _check_output_file(args.output)
     from .report import build_report
     page = build_report(design, source=args.design or (f"template {args.template}" if args.template else ""),
