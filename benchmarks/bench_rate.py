@@ -199,7 +199,7 @@ def blend_table() -> None:
             widths = blend_half_widths(sol.flank, sol.junctions, coeff * design.module) if coeff else [0.0]
             r = rate(sol, STEEL, torques=[1.0], accuracy_grade=None)
             model = mesh_model(sol, STEEL, r.tables, len(r.positions_deg), None)
-            row, pair = model.limiting_pair(r.rated.torque)
+            row, pair, _ = model.limiting_pair(r.rated.torque)
             p = model.pairs[row]
             force = model.state(r.rated.torque).sharing[row].force
             k = model.contact_curvature(p, force)[pair]

@@ -271,8 +271,8 @@ def cmd_compare(args) -> int:
     if len(args.designs) < 2:
         raise DesignError("", "give at least two designs to compare (files or template names)")
     _whole_in("-n/--positions", args.positions, 1, 1000)
-    if args.torque is not None and not (math.isfinite(args.torque) and args.torque > 0):
-        raise DesignError("--torque", f"= {args.torque:g} N m must be finite and > 0")
+    from hdcad.rating import check_torques
+    check_torques(None if args.torque is None else [args.torque])
     check_output_folder(args.output)
     designs = [load_source(n) for n in args.designs]
     labels = [Path(n).stem for n in args.designs]

@@ -128,7 +128,8 @@ def test_compare_across_gears_notes_it(tmp_path):
                                          (["default", "no-such-design"], "no template named"),
                                          (["default", "missing.toml"], "cannot read"),
                                          (["default", "default", "-n", "0"], "--positions"),
-                                         (["default", "default", "--torque", "-5"], "--torque")])
+                                         (["default", "default", "--torque", "-5"], "--torque"),
+                                         (["default", "default", "--torque", "0"], "--torque")])
 def test_compare_bad_input(tmp_path, args, phrase):
     out = tmp_path / "x"
     r = subprocess.run([str(EXE), "compare", *args, "-q", "-o", str(out)], capture_output=True, text=True,

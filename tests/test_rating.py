@@ -561,7 +561,7 @@ def test_the_ratings_peak_pressure_is_the_numerical_contacts_at_the_limiting_pai
     model = mesh_model(size20, STEEL, r.tables, len(r.positions_deg), None)
     torque = r.rated.torque
     assert model.peak_pressure(torque) == pytest.approx(STEEL.contact_limit, rel=1e-4)
-    row, pair = model.limiting_pair(torque)
+    row, pair, _ = model.limiting_pair(torque)
     force = model.state(torque).sharing[row].force
     p = model.pairs[row]
     b = float(hertz_half_width(force[pair], model.face_width, model.contact_curvature(p, force)[pair],
@@ -606,6 +606,7 @@ def test_rate_writes_json_and_plots(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, key", [
     (["--torque", "-3"], "--torque"),
+    (["--torque", "0"], "--torque"),
     (["--material", "wood"], "--material"),
     (["--torque", "1e9"], "--torque"),
     (["-n", "0"], "-n/--positions"),

@@ -25,13 +25,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from hdcad.checks.common import cs_cross_section, cs_outline_pitch, off_design_kinematics, positions_over
 from hdcad.checks.result import CheckResult, PositionResult
 from hdcad.geometry.outlines import ccw, deformed_teeth, resample, ring_from_pitch, rotate
 from hdcad.progress import progress as progress_bar
 from hdcad.solver.conjugate import to_cs
+from hdcad.solver.polyline import PolylineDistance
 
 CONTACT_TOL_COEFF = 2e-6   # a loaded flank closer than this (x module) to the CS is in contact
 EXACT_COEFF = 4e-4         # clearances below this (x module) are measured exactly
@@ -53,7 +53,7 @@ class Checker2D:
         self.cs_pitch = pitch
         ring = ring_from_pitch(resample(pitch, 5e-3), self.z2)
         self.ring = ring
-        self.tree = cKDTree(ring)
+        self.outline = PolylineDistance(ring, closed=True)
         # loaded-flank sample of the tooth (right flank, tooth frame) for clearance/backlash
         prof = sol.profile
         s = np.linspace(0, prof.length, 600)
@@ -78,7 +78,7 @@ class Checker2D:
         pose = self.kin.cs_pose(phis)
         fl = to_cs(self.flank[:, None, :], pose)                      # (n, z1, 2)
         fl = rotate(fl, 2 * math.pi * np.arange(self.z1) / self.z2)
-        clearance = self._distance(fl.reshape(-1, 2)).reshape(fl.shape[:2]).min(axis=0)
+        clearance = self.outline.distance(fl.reshape(-1, 2), FAR_MM).reshape(fl.shape[:2]).min(axis=0)
         near = np.flatnonzero(clearance < EXACT_COEFF * self.sol.design.module)
         clearance[near] = self.exact_clearance(self.kin.cs_pose(phis[near]))
         backlash = self._backlash(fl)
@@ -139,24 +139,6 @@ class Checker2D:
                 tooth_area[k] += area
                 tooth_depth[k] = max(tooth_depth[k], 2 * area / max(perim, 1e-300))
         return total, tooth_area, tooth_depth
-
-    def _distance(self, pts):
-        """Exact distance from points to the closed CS polyline: the nearest vertex (KD-tree),
-        then the two segments that meet there."""
-        n = len(self.ring)
-        _, i = self.tree.query(pts, distance_upper_bound=FAR_MM)   # far points: i == n
-        best = np.full(len(pts), np.inf)
-        near = i < n
-        p, i = pts[near], i[near]
-        d = np.full(len(p), np.inf)
-        for j in (i - 1, i):
-            a = self.ring[j % n]
-            b = self.ring[(j + 1) % n]
-            ab = b - a
-            t = np.clip(((p - a) * ab).sum(1) / (ab * ab).sum(1), 0.0, 1.0)
-            d = np.minimum(d, np.hypot(*(p - a - t[:, None] * ab).T))
-        best[near] = d
-        return best
 
     def _backlash(self, fl):
         pitch = 2 * math.pi / self.z2

@@ -22,7 +22,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from hdcad.checks.common import cs_outline_pitch, positions_over
 from hdcad.geometry.coned import ConedRimPlan, band_mesh, coned_rim_plan, inner_arc
@@ -30,6 +29,7 @@ from hdcad.geometry.outlines import ccw, resample, ring_from_pitch, rotate
 from hdcad.progress import progress as progress_bar
 from hdcad.solver.coning import ConedTeeth, polar_points, section_kinematics
 from hdcad.solver.conjugate import to_cs
+from hdcad.solver.polyline import PolylineDistance
 
 DEPTH_TOL_MM = 5e-4          # an overlap deeper than this is interference (issue 11: 0.5 um)
 SECTOR_GAP_RAD = 2e-5        # teeth sectors are narrowed by this so that their meshes are disjoint
@@ -108,7 +108,7 @@ class VolumeChecker:
         teeth_used = coned.sections if modified else [t.unmodified() for t in coned.sections]
         self.flanks = [(t.radii, t.right, t.left) for t in teeth_used]
         self.cs_outline, self.cs_ring = self._cs_mesh()
-        self.tree = cKDTree(self.cs_ring)
+        self.cs_polyline = PolylineDistance(self.cs_ring, closed=True)
         self.cs_tip = float(np.hypot(*self.cs_ring.T).min())
         self.tooth_top = float(self.plan.tip_radius - self.coned.solution.profile.r_m)
         self.modified = modified
@@ -316,16 +316,8 @@ class VolumeChecker:
         return int(teeth[np.argmin(np.abs(np.angle(np.exp(1j * (ang - k_ang)))))])
 
     def cs_distance(self, pts) -> np.ndarray:
-        """Distance from points to the CS outline polyline (nearest vertex, then its segments)."""
-        n = len(self.cs_ring)
-        _, i = self.tree.query(pts)
-        best = np.full(len(pts), np.inf)
-        for j in (i - 1, i):
-            a, b = self.cs_ring[j % n], self.cs_ring[(j + 1) % n]
-            ab = b - a
-            t = np.clip(((pts - a) * ab).sum(1) / (ab * ab).sum(1), 0.0, 1.0)
-            best = np.minimum(best, np.hypot(*(pts - a - t[:, None] * ab).T))
-        return best
+        """Distance from points to the CS outline polyline."""
+        return self.cs_polyline.distance(pts)
 
 
 def design_plan(coned: ConedTeeth, chord_tol: float = 1e-4) -> ConedRimPlan:

@@ -213,18 +213,17 @@ class MeshModel:
     def peak_pressure(self, torque: float) -> float:
         """The largest Hertz peak pressure over the flank pairs and positions (MPa); edge
         contacts are left out (see :meth:`edge_load`)."""
-        return max(float(self.pressures(p, s.force)[~p.edge].max(initial=0.0))
-                   for p, s in zip(self.pairs, self.state(torque).sharing, strict=True))
+        return self.limiting_pair(torque)[2]
 
-    def limiting_pair(self, torque: float) -> tuple[int, int]:
-        """The position (row) and pair with the largest Hertz peak pressure at ``torque`` (N m),
-        edge contacts left out (the pair :meth:`peak_pressure` reports)."""
-        best, where = -1.0, (0, 0)
+    def limiting_pair(self, torque: float) -> tuple[int, int, float]:
+        """The position (row), the pair and the Hertz peak pressure (MPa) of the pair pressed
+        hardest at ``torque`` (N m), edge contacts left out; ``(0, 0, 0.0)`` when none is."""
+        best, where = 0.0, (0, 0)
         for row, (p, s) in enumerate(zip(self.pairs, self.state(torque).sharing, strict=True)):
-            pressure = np.where(p.edge, -1.0, self.pressures(p, s.force))
+            pressure = np.where(p.edge, 0.0, self.pressures(p, s.force))
             if len(pressure) and pressure.max() > best:
                 best, where = float(pressure.max()), (row, int(np.argmax(pressure)))
-        return where
+        return (*where, best)
 
     def edge_load(self, torque: float) -> tuple[float, float]:
         """Edge contacts at ``torque``: the largest line load on one (N/mm) and the largest

@@ -50,6 +50,7 @@ from scipy.spatial import cKDTree
 from hdcad.checks.common import cs_outline_pitch
 from hdcad.geometry.outlines import resample
 from hdcad.solver.conjugate import rotate_cw
+from hdcad.solver.polyline import PolylineDistance
 
 FAR_COEFF = 0.25            # teeth with a larger gap (modules) are out of mesh
 MIN_ARM_FRACTION = 0.05     # pairs with a smaller arm (x pitch radius) carry no torque
@@ -137,7 +138,7 @@ class CircularSplineSurface:
         exact = cs_outline_pitch(sol, None)
         one = resample(exact, self.module / 150)
         self.line = self._three_pitches(one)
-        self.tree = cKDTree(self.line)
+        self.polyline = PolylineDistance(self.line, closed=False)
         self.tip_radius = float(np.hypot(*one.T).min())
         vertices = self._three_pitches(exact)        # the curvature from points on the curve only
         self.curvature_tree = cKDTree(vertices)
@@ -161,24 +162,7 @@ class CircularSplineSurface:
 
     def nearest(self, points: np.ndarray, far: float) -> tuple[np.ndarray, np.ndarray]:
         """Distance (inf beyond ``far``) and nearest outline point of each point (space-0 frame)."""
-        n = len(self.line)
-        _, i = self.tree.query(points, distance_upper_bound=far)
-        dist = np.full(len(points), np.inf)
-        foot = np.full((len(points), 2), np.nan)
-        ok = i < n
-        p, i = points[ok], i[ok]
-        best = np.full(len(p), np.inf)
-        best_foot = np.zeros((len(p), 2))
-        for j in (np.maximum(i - 1, 0), np.minimum(i, n - 2)):
-            a, b = self.line[j], self.line[j + 1]
-            ab = b - a
-            t = np.clip(((p - a) * ab).sum(1) / (ab * ab).sum(1), 0.0, 1.0)
-            f = a + t[:, None] * ab
-            d = np.hypot(*(p - f).T)
-            better = d < best
-            best[better], best_foot[better] = d[better], f[better]
-        dist[ok], foot[ok] = best, best_foot
-        return dist, foot
+        return self.polyline.nearest(points, far)
 
     def normal(self, foot: np.ndarray) -> np.ndarray:
         """The CS outline's unit normal at ``foot`` points (space-0 frame), pointing into the

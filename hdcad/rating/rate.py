@@ -183,10 +183,11 @@ def accuracy_grade_error(shown: str) -> DesignError:
 
 
 def check_torques(torques: Sequence[float] | None) -> None:
-    """Refuse negative or non-finite torques before any work (key ``--torque``)."""
+    """Refuse torques that are not finite and positive before any work (key ``--torque``; at
+    zero torque no pair carries load: nothing to rate or compare)."""
     for value in torques or ():
-        if not (math.isfinite(value) and value >= 0.0):
-            raise DesignError("--torque", f"= {value:g} N m must be finite and >= 0")
+        if not (math.isfinite(value) and value > 0.0):
+            raise DesignError("--torque", f"= {value:g} N m must be finite and > 0")
 
 
 def rate(sol: Solution, material: Material, torques: Sequence[float] | None = None,
