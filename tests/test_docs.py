@@ -205,3 +205,14 @@ def test_readme_links_into_the_docs_exist():
     assert len(links) >= 5, "the README links into the documentation"
     missing = [link for link in links if not (ROOT / link).is_file()]
     assert not missing, f"README links to missing files: {missing}"
+
+
+def test_readme_comments_are_closed_and_headings_unique():
+    """Every ``<!--`` of the README is closed by a ``-->`` and no ``-->`` stands alone (a pasted
+    editing note), and no two sections have the same heading."""
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert readme.count("<!--") == readme.count("-->")
+    assert re.sub(r"<!--.*?-->", "", readme, flags=re.S).count("-->") == 0
+    headings = re.findall(r"^#+ (.+)$", readme, flags=re.M)
+    repeated = sorted({h for h in headings if headings.count(h) > 1})
+    assert not repeated, f"headings used twice: {repeated}"
