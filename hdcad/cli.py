@@ -272,7 +272,7 @@ def cmd_compare(args) -> int:
         raise DesignError("", "give at least two designs to compare (files or template names)")
     _whole_in("-n/--positions", args.positions, 1, 1000)
     from hdcad.rating import check_torques
-    check_torques(None if args.torque is None else [args.torque])
+    check_torques(None if args.torque is None else [args.torque], positive=True)
     check_output_folder(args.output)
     designs = [load_source(n) for n in args.designs]
     labels = [Path(n).stem for n in args.designs]
@@ -320,7 +320,7 @@ def cmd_rate(args) -> int:
     from hdcad.rating import check_torques, material, rate  # scikit-fem, gmsh: see the top
     from hdcad.rating.rate import accuracy_grade_option
     mat = material(args.material)
-    check_torques(args.torque)
+    check_torques(args.torque, positive=True)
     accuracy_grade = accuracy_grade_option(args.accuracy_grade)
     _whole_in("-n/--positions", args.positions, 1, 256)
     check_output_folder(args.output)

@@ -182,12 +182,13 @@ def accuracy_grade_error(shown: str) -> DesignError:
                                            f"{ISO_GRADES[0]}-{ISO_GRADES[-1]} or 'exact'")
 
 
-def check_torques(torques: Sequence[float] | None) -> None:
-    """Refuse torques that are not finite and positive before any work (key ``--torque``; at
-    zero torque no pair carries load: nothing to rate or compare)."""
+def check_torques(torques: Sequence[float] | None, positive: bool = False) -> None:
+    """Refuse negative or non-finite torques before any work (key ``--torque``); ``positive``
+    refuses zero too (the command line: at zero torque no pair carries load, there is nothing
+    to report; :func:`rate` itself takes a zero level, the unloaded mesh)."""
     for value in torques or ():
-        if not (math.isfinite(value) and value > 0.0):
-            raise DesignError("--torque", f"= {value:g} N m must be finite and > 0")
+        if not (math.isfinite(value) and (value > 0.0 if positive else value >= 0.0)):
+            raise DesignError("--torque", f"= {value:g} N m must be finite and {'>' if positive else '>='} 0")
 
 
 def rate(sol: Solution, material: Material, torques: Sequence[float] | None = None,
