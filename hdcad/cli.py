@@ -155,12 +155,12 @@ def cmd_build(args) -> int:
     formats = _build_formats(args, parse_formats)
     if args.kit:
         from hdcad.kit.build import build_kit, plan_kit  # manifold3d: see the top
-        from hdcad.kit.settings import KitSettings, parse_compensations
-        kit_settings = KitSettings(compensations=parse_compensations(args.compensations))
+        from hdcad.kit.settings import kit_settings, parse_compensations
+        settings = kit_settings(design, parse_compensations(args.compensations))   # [kit] table
     t0 = time.perf_counter()
     sol = solve(design)
     part_geometry(sol)                        # bad dimensions fail here, before any file
-    kit = plan_kit(sol, kit_settings) if args.kit else None
+    kit = plan_kit(sol, settings) if args.kit else None
     with OutputSet(args.output) as out:
         write_solution(sol, out, plots=not args.no_plots)
         kit_step = kit is not None and "step" in formats       # the kit writes every part's STEP
@@ -405,7 +405,8 @@ def _add_build(sub):
     b.add_argument("--format", default=None, help="comma separated: step,stl,3mf,dxf (default: all; "
                    "with --kit: none, step or dxf may be added)")
     b.add_argument("--kit", action="store_true", help="the printable kit: parts for a standard "
-                   "bearing and a stepper motor, fit coupons, bom.csv, ASSEMBLY.md")
+                   "bearing and a stepper motor, fit coupons, bom.csv, ASSEMBLY.md (printer bed "
+                   "and kit settings: the design's [kit] table)")
     b.add_argument("--compensations", default="-0.1,0,0.1", metavar="MM,MM,...",
                    help="with --kit: XY compensations of the fit coupons (-0.1,0,0.1; a list "
                    "starting with a minus needs the = form: --compensations=-0.2,0,0.2)")

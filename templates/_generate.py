@@ -44,8 +44,9 @@ CATALOGUE += [
 # printable kits (hdcad build --kit): pancake form, a ring flexspline in the circular spline (motor
 # half of its face) and the dynamic spline (the output, other half), two standard 618xx bearings
 # on the cam, the motor's shaft as the input bore; the circular spline wide enough for the output
-# cover inside its bolts
-KIT = {"print": {"xy_compensation": 0.1, "tip_clearance": 0.1}, "export": {"chordal_tolerance": 0.01}}
+# cover inside its bolts; the printer's bed written out (the [kit] table's defaults), to be changed
+KIT = {"print": {"xy_compensation": 0.1, "tip_clearance": 0.1}, "export": {"chordal_tolerance": 0.01},
+       "kit": {"bed_x": 220.0, "bed_y": 220.0, "bed_height": 250.0}}
 CATALOGUE += [
     ("kit-nema17", "printable pancake gearbox kit for a NEMA 17 stepper (5 mm D-shaft): m = 0.8 mm, "
      "ratio 40, ring flexspline on two 61809 bearings, dynamic-spline output", {

@@ -79,6 +79,20 @@ def test_units():
     assert dca["flexspline.tooth.zeta_deg"].type == "App::PropertyAngle"
 
 
+def test_kit_keys_are_printing_properties():
+    """The printed kit's [kit] table: lengths in mm and a count, in the Printing group, named
+    there in messages (a kit refused on the bed names the bed's property)."""
+    by_key = {s.dotted: s for s in props.specs()}
+    kit = [s for s in by_key.values() if s.table == "kit"]
+    assert len(kit) == len(schema()["kit"]) and {s.group for s in kit} == {"6 Printing"}
+    assert by_key["kit.bed_x"].type == by_key["kit.nozzle"].type == "App::PropertyDistance"
+    assert by_key["kit.coupon_teeth"].type == "App::PropertyInteger"
+    assert not any(s.resolved for s in kit)
+    assert props.label_of("kit.bed_x", "involute") == "Printing > Bed X [kit.bed_x]"
+    assert props.editor_text("see kit.min_sleeve", "double-circular-arc") == \
+        "see Printing > Min Sleeve [kit.min_sleeve]"
+
+
 def test_display_names_follow_freecads_rule():
     """As FreeCAD 0.20's property editor shows them (seen in its GUI): a space before a capital
     that follows a non-capital, none inside a run of capitals."""

@@ -17,11 +17,12 @@ import pytest
 import trimesh
 
 from hdcad.cli import main
+from hdcad.design import default_design, load_design
 from hdcad.design.templates import load_source
 from hdcad.kit.build import plan_kit
 from hdcad.kit.coupons import coupon_name, fit_coupons
 from hdcad.kit.meshes import kit_meshes
-from hdcad.kit.settings import KitSettings
+from hdcad.kit.settings import kit_settings
 from hdcad.kit.standard_parts import BEARINGS, SCREWS
 from hdcad.solver.solve import solve
 
@@ -36,7 +37,7 @@ NUT_HEIGHT = {"M3": 2.4, "M4": 3.2, "M5": 4.7}
 # series 1: the 618xx rows of the SKF and NTN deep-groove ball bearing tables), written out here
 # independently of hdcad.kit.standard_parts
 ISO_15 = {"61804": (20.0, 32.0, 7.0), "61808": (40.0, 52.0, 7.0), "61809": (45.0, 58.0, 7.0),
-          "61815": (75.0, 95.0, 10.0)}
+          "61815": (75.0, 95.0, 10.0), "6709": (45.0, 55.0, 6.0)}
 
 
 @pytest.fixture(scope="module", params=KITS)
@@ -225,7 +226,7 @@ def coupons():
     sol = solve(load_source(None, "kit-nema17"))
     plan = plan_kit(sol)
     comps = (-0.1, 0.0, 0.1)
-    settings = KitSettings(compensations=comps)
+    settings = kit_settings(sol.design, comps)
     return plan, comps, fit_coupons(plan.geometry, plan.wave_generator, 0.1, settings, 0.005)
 
 
@@ -280,9 +281,11 @@ face_width = {cs_face}
 outer_diameter = {od}
 bolt_count = 6
 bolt_diameter = {bolt}
+[kit]
+{kit}
 """
 GOOD = {"module": 0.8, "z1": 80, "z2": 82, "style": "ring", "wg": "cosine", "bore": 5.0, "bolt": 3.4,
-        "face": 21.0, "cs_face": 10.0, "od": 104.0}
+        "face": 21.0, "cs_face": 10.0, "od": 104.0, "kit": ""}
 
 
 @pytest.mark.parametrize("change, key", [
@@ -295,6 +298,15 @@ GOOD = {"module": 0.8, "z1": 80, "z2": 82, "style": "ring", "wg": "cosine", "bor
     ({"bore": 7.0}, "wave_generator.bore_diameter"),
     ({"bolt": 2.0}, "circular_spline.bolt_diameter"),
     ({"module": 1.0, "z1": 112, "z2": 114, "od": 160.0}, "gear.module"),   # bore 106.6: no bearing fits
+    # the [kit] table: a bed smaller than the circular spline (104 mm) or lower than the flexspline
+    # (21 mm) is refused before any mesh, one lower than the coupling (26.5 mm) by the mesh's check
+    ({"kit": "bed_x = 100"}, "kit.bed_x"),
+    ({"kit": "bed_y = 103.5"}, "kit.bed_y"),
+    ({"kit": "bed_height = 20"}, "kit.bed_height"),
+    ({"kit": "bed_height = 26"}, "kit.bed_height"),
+    ({"kit": "nozzle = 0.8\nmin_sleeve = 0.8"}, "gear.module"),      # m 0.8 < 1.25 nozzles
+    ({"kit": "min_sleeve = 0.9\nmax_sleeve = 2"}, "gear.module"),   # 61809: 0.84 mm sleeve, 6709: 2.34
+    ({"kit": "coupon_teeth = 12", "z1": 44, "z2": 46}, "kit.coupon_teeth"),   # a quarter: 11 of 44
 ])
 def test_unprintable_design_is_one_line_naming_the_key(tmp_path, capsys, change, key):
     path = tmp_path / "design.toml"
@@ -322,3 +334,129 @@ def test_bad_kit_options_are_one_line(tmp_path, capsys, argv, key):
 def test_screw_table_holds_iso_273():
     for size, (lo, hi) in ISO_273.items():
         assert (SCREWS[size].hole_fine, SCREWS[size].hole_coarse) == (lo, hi)
+
+
+# --- the [kit] table of the design file -----------------------------------------------------------
+# the settings the kit had before the [kit] table existed (hdcad.kit.settings.KitSettings' defaults)
+KIT_BEFORE = {"bed_x": 220.0, "bed_y": 220.0, "bed_height": 250.0, "layer_height": 0.2, "nozzle": 0.4,
+              "press_fit": 0.05, "min_sleeve": 0.8, "max_sleeve": 3.0, "coupon_teeth": 5,
+              "coupon_height": 4.0, "housing_thickness": 5.0, "collar_length": 7.0}
+KIT_CHANGED = {"bed_x": 300.0, "bed_y": 280.0, "bed_height": 300.0, "layer_height": 0.3, "nozzle": 0.6,
+               "press_fit": 0.1, "min_sleeve": 0.9, "max_sleeve": 2.5, "coupon_teeth": 3,
+               "coupon_height": 3.0, "housing_thickness": 8.0, "collar_length": 12.0}
+
+
+def test_kit_table_defaults_are_the_settings_of_before():
+    """Every kit builds as before: the [kit] table's defaults are the kit's former settings, and
+    the kit templates' beds are those of before."""
+    settings = kit_settings(default_design())
+    assert {k: getattr(settings, k) for k in KIT_BEFORE} == KIT_BEFORE
+    assert settings.bed == (220.0, 220.0, 250.0) and settings.compensations == (-0.1, 0.0, 0.1)
+    for name in KITS:
+        assert load_source(None, name).kit == default_design().kit
+
+
+def test_kit_keys_round_trip_and_machining_ignores_them(tmp_path):
+    """The [kit] keys are written into the design file and read back; they change nothing the
+    solver or the part plans compute (a design for machining ignores them)."""
+    template = load_source(None, "kit-nema17")
+    design = template.with_values({f"kit.{k}": v for k, v in KIT_CHANGED.items()})
+    path = tmp_path / "kit.toml"
+    path.write_text(design.to_toml())
+    assert "[kit]" in path.read_text() and load_design(path) == design
+    settings = kit_settings(load_design(path), (0.05,))
+    assert {k: getattr(settings, k) for k in KIT_CHANGED} == KIT_CHANGED and settings.compensations == (0.05,)
+    a, b = solve(template), solve(design)
+    assert np.array_equal(a.flexspline_tooth_xy(), b.flexspline_tooth_xy())
+    assert np.array_equal(a.cs_outline, b.cs_outline)
+    assert {k: v for k, v in a.to_dict().items() if k != "design"} == \
+        {k: v for k, v in b.to_dict().items() if k != "design"}
+
+
+@pytest.mark.parametrize("thickness", [3.0, 6.5, 10.0])
+def test_housing_plate_and_collar_follow_the_design(thickness):
+    """kit.housing_thickness is the motor plate, and over its whole range the NEMA 17's screws
+    reach 2 mm or more into the motor's threaded holes without bottoming out; the coupling's
+    collar is at least kit.collar_length long."""
+    d = load_source(None, "kit-nema17").with_values({"kit.housing_thickness": thickness,
+                                                     "kit.collar_length": 12.0})
+    plan = plan_kit(solve(d))
+    stack = plan.stack
+    assert stack.plate_top - stack.plate_bottom == pytest.approx(thickness, abs=1e-9)
+    assert stack.plate_bottom == pytest.approx(stack.cam_top + 12.0, abs=1e-9)     # the collar decides
+    screws = next(s for s in stack.screws if s.part == "motor screws")
+    assert 2.0 <= screws.length - thickness <= plan.wave_generator.coupling.motor.tapped_depth
+
+
+def test_sleeve_limits_choose_the_bearing():
+    """kit.min_sleeve = 0.9 mm rules out the 61809 (a 0.84 mm sleeve in the 59.68 mm flexspline
+    bore of kit-nema17); the 6709 (D 55 mm, ISO 15) on a 2.34 mm sleeve is taken instead."""
+    d = load_source(None, "kit-nema17")
+    bore = 2 * d.flexspline.inner_radius
+    assert 0.5 * (bore - ISO_15["61809"][1]) < 0.9
+    plan = plan_kit(solve(d.with_values({"kit.min_sleeve": 0.9})))
+    choice = plan.wave_generator.choice
+    assert choice.bearing.designation == "6709"
+    assert choice.sleeve == pytest.approx(0.5 * (bore - ISO_15["6709"][1]), abs=1e-9)
+
+
+def shell_pieces(mesh, radius: float, z: float) -> int:
+    """How many pieces of ``mesh`` a thin cylindrical shell of ``radius`` at height ``z`` cuts."""
+    shell = (m3.Manifold.cylinder(0.2, radius + 0.01, radius + 0.01, 2000)
+             - m3.Manifold.cylinder(0.2, radius - 0.01, radius - 0.01, 2000))
+    return len((mesh ^ shell.translate((0.0, 0.0, z - 0.1))).decompose())
+
+
+def test_larger_bed_builds_with_the_designs_settings(tmp_path, capsys, monkeypatch):
+    """A kit wider than the former 220 mm bed (circular spline 230 mm) is refused on the default
+    bed, naming kit.bed_x, and builds on a 300 x 280 mm bed; its coupons have the design's height
+    and teeth (3 flexspline teeth, 3 circular-spline spaces between 4 pieces of teeth, at mid
+    working depth), and ASSEMBLY.md states its nozzle and layer height.  (The fit report, two
+    thirds of the build's time and not what is tested here, is stood in.)"""
+    monkeypatch.setattr("hdcad.kit.build.fit_report", lambda plan, printed: None)
+    monkeypatch.setattr("hdcad.kit.build.fit_markdown", lambda report: "stood in\n")
+    wide = load_source(None, "kit-nema17").with_values({"circular_spline.outer_diameter": 230.0})
+    path, out = tmp_path / "kit.toml", tmp_path / "out"
+    path.write_text(wide.to_toml())
+    assert main(["build", str(path), "--kit", "-o", str(out), "--no-plots"]) == 2
+    assert capsys.readouterr().err.startswith("hdcad: error: kit.bed_x: = 220 mm: ") and not out.exists()
+    changed = {f"kit.{k}": v for k, v in KIT_CHANGED.items() if k not in ("min_sleeve", "max_sleeve")}
+    path.write_text(wide.with_values(changed).to_toml())
+    assert main(["build", str(path), "--kit", "-o", str(out), "--no-plots"]) == 0
+    lo, hi = trimesh.load(out / "circular_spline.stl", force="mesh").bounds
+    assert 220.0 < hi[0] - lo[0] <= 230.0 + 1e-6
+    assert "nozzle 0.6 mm, layer height 0.3 mm" in (out / "ASSEMBLY.md").read_text()
+    coupons = sorted(out.glob("coupon_*.stl"))
+    assert len(coupons) == 15
+    for file in coupons:
+        lo, hi = trimesh.load(file, force="mesh").bounds
+        assert hi[2] - lo[2] == pytest.approx(3.0, abs=1e-6), file.name
+    plan = plan_kit(solve(load_design(path)))
+    meshes = fit_coupons(plan.geometry, plan.wave_generator, 0.1, plan.settings, 0.005)
+    for kind, pieces in (("flexspline", 3), ("circular spline", 4)):
+        part = plan.geometry.flexspline if kind == "flexspline" else plan.geometry.circular_spline
+        mid = 0.5 * (part.root_radius + part.tip_radius)
+        assert shell_pieces(meshes[coupon_name(kind, 0.0)], mid, 1.5) == pieces, kind
+
+
+@pytest.mark.parametrize("line, key, phrase", [
+    ("nozzle = -0.4", "kit.nozzle", "[0.1, 2] mm"),
+    ("min_sleeve = 3.0", "kit.min_sleeve", "less than kit.max_sleeve = 3 mm"),
+    ("min_sleeve = 1.5\nmax_sleeve = 1.2", "kit.min_sleeve", "less than kit.max_sleeve = 1.2 mm"),
+    ("min_sleeve = 0.3", "kit.min_sleeve", "kit.nozzle = 0.4 mm"),
+    ("layer_height = 0.5", "kit.layer_height", "kit.nozzle = 0.4 mm"),
+    ("coupon_teeth = 2.5", "kit.coupon_teeth", "whole number"),
+    ("bed_x = 10", "kit.bed_x", "[20, 2000] mm"),
+    ("housing_thickness = 12", "kit.housing_thickness", "[3, 10] mm"),
+    ("bed = 200", "kit.bed", "unknown key"),
+])
+def test_bad_kit_values_are_one_line(tmp_path, capsys, line, key, phrase):
+    """Every design is checked, with or without --kit: a bad [kit] value is one line, exit 2."""
+    path = tmp_path / "design.toml"
+    path.write_text(f"[kit]\n{line}\n")
+    for argv in (["build", str(path), "--kit"], ["solve", str(path)]):
+        out = tmp_path / "out"
+        assert main([*argv, "-o", str(out), "--no-plots"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith(f"hdcad: error: {key}: ") and phrase in err[0], err
+        assert not out.exists()

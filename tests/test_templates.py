@@ -45,6 +45,17 @@ def test_template_is_clear(name):
         assert design["wave_generator.bore_diameter"] == 5.0 and design["wave_generator.bore_flat"] > 0
 
 
+def test_kit_templates_write_out_the_printer_bed():
+    """The kit templates hold the printer's bed (``[kit]``, where a maker gives their own), at the
+    220 x 220 x 250 mm the kits were laid out for."""
+    kits = [n for n in NAMES if n.startswith("kit-")]
+    assert kits
+    for name in kits:
+        text = template_path(name).read_text()
+        assert "\n[kit]\nbed_x = 220.0\nbed_y = 220.0\nbed_height = 250.0\n" in text, name
+        assert hdcad.load_design(template_path(name)).kit.bed == (220.0, 220.0, 250.0)
+
+
 def test_templates_command_and_build_by_name(tmp_path):
     exe = Path(sys.executable).with_name("hdcad")
     proc = subprocess.run([str(exe), "templates"], capture_output=True, text=True, timeout=60)

@@ -38,6 +38,13 @@ TABLE_DOCS = {
     "export": "Mesh export: how closely the facets of the STL and 3MF files follow the true "
               "surfaces.",
     "solver": "The sampling of the conjugate solver's sweep over the material angle.",
+    "kit": "The printed kit (``hdcad build --kit``, see the printing guide): the printer's bed and "
+           "build height every printed part must fit, the print settings the compensation "
+           "assumes, when the flexible bearing is pressed straight into the flexspline and how "
+           "thick a printed sleeve between them may be, the fit coupons, the housing's motor "
+           "plate and the coupling's collar.  Only the kit reads this table; designs for "
+           "machining ignore it.  The fit coupons' compensations are chosen on the command line "
+           "(``--compensations``).",
     TOOTH: "The flexspline tooth.  ``profile`` chooses the tooth form; the other keys of the "
            "table depend on it (one table per form below).",
 }

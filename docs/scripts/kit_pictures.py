@@ -89,10 +89,12 @@ def assembled(plan) -> dict:
     return {name: mesh - quarter for name, mesh in parts.items()}
 
 
-def laid_out(plan, bed: float = 220.0, gap: float = 6.0) -> list[dict]:
+def laid_out(plan, bed: float | None = None, gap: float = 6.0) -> list[dict]:
     """The printed parts as written (compensated, flat face down), packed in rows on as many
-    beds as they need, the beds side by side."""
+    beds of ``bed`` mm square (the design's ``kit.bed_x`` by default) as they need, the beds side
+    by side."""
     d = plan.sol.design
+    bed = d.kit.bed_x if bed is None else bed
     parts = kit_meshes(plan.geometry, plan.wave_generator, plan.stack, d.print.xy_compensation,
                        d.print.tip_clearance, MESH_TOL, plan.dynamic_plan, plan.layout)
     flat = {n: for_printing(m, PRINTED[n][1]) for n, m in parts.items()}

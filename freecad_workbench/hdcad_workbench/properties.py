@@ -11,7 +11,8 @@ How the property editor shows them (FreeCAD 0.20 sorts groups, and the propertie
 by name, and splits names into words at capitals -- :func:`display_name`):
 
 * groups are numbered in the order a designer works: Gear, Flexspline tooth, Wave generator,
-  Flexspline body, Circular spline, Printing, Results, Simulation, Export and solver;
+  Flexspline body, Circular spline, Printing (the ``[print]`` compensations and the printed kit's
+  ``[kit]`` table), Results, Simulation, Export and solver;
 * names are short inside their group (the default name column shows 72 pixels, about ten
   characters, and cuts the rest to "..."): what the group already says is not repeated
   (``Type`` in "Wave generator", ``Profile`` and ``Width`` in "Circular spline"), and the names
@@ -38,6 +39,7 @@ GROUPS = {
     "flexspline": "4 Flexspline body",
     "circular_spline": "5 Circular spline",
     "print": "6 Printing",
+    "kit": "6 Printing",
     "export": "9 Export and solver",
     "solver": "9 Export and solver",
 }
@@ -88,6 +90,18 @@ NAMES = {
     ("print", "tip_clearance"): "TipTrim",
     ("export", "chordal_tolerance"): "ChordalTolerance",
     ("solver", "phi_step_deg"): "MeshingStep",
+    ("kit", "bed_x"): "BedX",
+    ("kit", "bed_y"): "BedY",
+    ("kit", "bed_height"): "BedHeight",
+    ("kit", "layer_height"): "LayerHeight",
+    ("kit", "nozzle"): "Nozzle",
+    ("kit", "press_fit"): "PressFit",
+    ("kit", "min_sleeve"): "MinSleeve",
+    ("kit", "max_sleeve"): "MaxSleeve",
+    ("kit", "coupon_teeth"): "TeethPerCoupon",
+    ("kit", "coupon_height"): "CouponHeight",
+    ("kit", "housing_thickness"): "MotorPlate",
+    ("kit", "collar_length"): "CollarLength",
 }
 
 TOOTH_NAMES = {

@@ -2,10 +2,11 @@
 
 A :class:`~hdcad.design.resolve.Design` carries one of each (``design.gear``,
 ``design.tooth``, ``design.wave_generator``, ``design.flexspline``, ``design.circular_spline``,
-``design.print``, ``design.export``, ``design.solver``).  Field names are the design file's key
-names; every ``0 = automatic`` value is already resolved to millimetres, so the solver, the CAD
-back ends, the checks and the FreeCAD workbench read attributes and never string keys.  All
-objects are built with keyword arguments only, by :func:`hdcad.design.resolve.design_from_dict`.
+``design.print``, ``design.export``, ``design.solver``, ``design.kit``).  Field names are the
+design file's key names; every ``0 = automatic`` value is already resolved to millimetres, so
+the solver, the CAD back ends, the checks, the kit and the FreeCAD workbench read attributes and
+never string keys.  All objects are built with keyword arguments only, by
+:func:`hdcad.design.resolve.design_from_dict`.
 """
 
 from __future__ import annotations
@@ -210,3 +211,29 @@ class SolverParams:
     """Solver settings (``[solver]``)."""
 
     phi_step_deg: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class KitParams:
+    """The printed kit (``[kit]``, mm; read by ``hdcad build --kit`` only): the printer's bed
+    ``bed_x`` x ``bed_y`` and build height ``bed_height``, the print settings the compensation
+    assumes, the bearing's press fit and printed-sleeve limits, the fit coupons, the housing's
+    motor plate and the coupling's collar."""
+
+    bed_x: float
+    bed_y: float
+    bed_height: float
+    layer_height: float
+    nozzle: float
+    press_fit: float
+    min_sleeve: float
+    max_sleeve: float
+    coupon_teeth: int
+    coupon_height: float
+    housing_thickness: float
+    collar_length: float
+
+    @property
+    def bed(self) -> tuple[float, float, float]:
+        """The build volume (x, y, height)."""
+        return (self.bed_x, self.bed_y, self.bed_height)

@@ -47,6 +47,7 @@ class Design:
     print: P.PrintParams = field(compare=False, repr=False)
     export: P.ExportParams = field(compare=False, repr=False)
     solver: P.SolverParams = field(compare=False, repr=False)
+    kit: P.KitParams = field(compare=False, repr=False)
 
     def __getitem__(self, dotted: str) -> Any:
         """The value of a dotted key as given in the file (``"gear.z_flex"``)."""
@@ -281,7 +282,7 @@ def _resolve(values: dict) -> Design:
     return Design(values, gear=gear, tooth=tooth, wave_generator=wg, flexspline=flex,
                   circular_spline=cs, print=P.PrintParams(**values["print"]),
                   export=P.ExportParams(**values["export"]),
-                  solver=P.SolverParams(**values["solver"]))
+                  solver=P.SolverParams(**values["solver"]), kit=_kit(values["kit"]))
 
 
 def _tooth_heights(gear: P.GearParams, tooth: P.ToothParams) -> tuple[float, float]:
@@ -402,3 +403,19 @@ def _circular_spline(v: dict, gear: P.GearParams, fs: P.FlexsplineParams,
         tip_clearance_coeff=c_tip, tip_radius=tip, root_radius=root, outer_diameter=2 * r_out,
         face_width=face, bolt_count=n, bolt_diameter=bdia, bolt_circle_diameter=bc,
         chamfer=chamfer, junction_blend_coeff=v["junction_blend_coeff"])
+
+
+def _kit(v: dict) -> P.KitParams:
+    """The printed kit's settings, checked against each other: a layer no higher than the nozzle
+    is wide, a sleeve range from at least one nozzle width up to a larger maximum."""
+    kit = P.KitParams(**v)
+    if kit.layer_height > kit.nozzle:
+        raise DesignError("kit.layer_height", f"= {kit.layer_height:g} mm must not exceed the "
+                          f"nozzle (kit.nozzle = {kit.nozzle:g} mm)")
+    if kit.min_sleeve < kit.nozzle:
+        raise DesignError("kit.min_sleeve", f"= {kit.min_sleeve:g} mm is thinner than one line of "
+                          f"the nozzle (kit.nozzle = {kit.nozzle:g} mm); it must be at least that")
+    if kit.min_sleeve >= kit.max_sleeve:
+        raise DesignError("kit.min_sleeve", f"= {kit.min_sleeve:g} mm must be less than "
+                          f"kit.max_sleeve = {kit.max_sleeve:g} mm")
+    return kit

@@ -134,6 +134,39 @@ _COMMON = {
     },
 }
 
+# The printed kit (``hdcad build --kit``, :mod:`hdcad.kit`): the printer and the kit's own choices.
+# Every design holds them (the file's last table); only the kit reads them.
+_KIT = {
+    "kit": {
+        "bed_x": Key(220.0, "float", "the printer's bed along x, mm (hdcad build --kit: every "
+                     "printed part must fit the bed)", lo=20, hi=2000, unit="mm"),
+        "bed_y": Key(220.0, "float", "the printer's bed along y, mm", lo=20, hi=2000, unit="mm"),
+        "bed_height": Key(250.0, "float", "the printer's build height, mm; every printed part must "
+                          "fit under it", lo=10, hi=2000, unit="mm"),
+        "layer_height": Key(0.2, "float", "the layer height the compensation assumes (written "
+                            "into ASSEMBLY.md), mm; at most the nozzle", lo=0.01, hi=1, unit="mm"),
+        "nozzle": Key(0.4, "float", "the nozzle diameter the compensation assumes (written into "
+                      "ASSEMBLY.md), mm", lo=0.1, hi=2, unit="mm"),
+        "press_fit": Key(0.05, "float", "largest difference between the flexspline bore and the "
+                         "flexible bearing's outer diameter taken as a direct press fit, mm; a "
+                         "larger gap gets a printed sleeve", lo=0, hi=0.5, unit="mm"),
+        "min_sleeve": Key(0.8, "float", "thinnest printed sleeve between the bearing and the "
+                          "flexspline bore, mm; at least the nozzle, below max_sleeve", lo=0.1,
+                          hi=10, unit="mm"),
+        "max_sleeve": Key(3.0, "float", "thickest printed sleeve, mm (a larger gap: no bearing "
+                          "fits the design)", lo=0.1, hi=20, unit="mm"),
+        "coupon_teeth": Key(5, "int", "teeth (or tooth spaces) on each toothed fit coupon, at "
+                            "most a quarter of the flexspline's", lo=1, hi=20),
+        "coupon_height": Key(4.0, "float", "thickness of the fit coupons, mm", lo=1, hi=20,
+                             unit="mm"),
+        "housing_thickness": Key(5.0, "float", "thickness of the housing's plate the motor sits on, mm "
+                                 "(the motor screws' lengths follow from it)", lo=3, hi=10, unit="mm"),
+        "collar_length": Key(7.0, "float", "least length of the motor coupling's collar between the "
+                             "cam and the housing's plate (room to reach its grub screw), mm",
+                             lo=3, hi=20, unit="mm"),
+    },
+}
+
 _TOOTH = {
     "double-circular-arc": {
         "ha": Key(0.6, "float", "addendum coefficient ha1*", lo=0.1, hi=2),
@@ -175,10 +208,11 @@ _TOOTH = {
 
 def schema(profile: str = "double-circular-arc") -> dict:
     """Nested ``{table: {key: Key}}`` for the given tooth profile (the tooth table under
-    ``"flexspline.tooth"``)."""
+    ``"flexspline.tooth"``, then the printed kit's ``"kit"``)."""
     out = copy.deepcopy(_COMMON)
     out["flexspline.tooth"] = {"profile": Key("double-circular-arc", PROFILES, "tooth profile type"),
                                **_TOOTH[profile]}
+    out.update(copy.deepcopy(_KIT))
     return out
 
 

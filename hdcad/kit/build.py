@@ -6,7 +6,8 @@ spline's outline and domains (``dynamic_spline_tooth.csv``, ``dynamic_spline.jso
 ``kit-assembly.step``.
 
 Parts are laid out for printing (flat face down, centred on the bed's origin) and checked: each
-mesh watertight (manifold3d status) and inside the bed.
+mesh watertight (manifold3d status) and inside the design's bed (``kit.bed_x``, ``kit.bed_y``,
+``kit.bed_height``).
 """
 
 from __future__ import annotations
@@ -18,13 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from hdcad.cad.mesh import write_stl
+from hdcad.errors import DesignError
 from hdcad.geometry.parts import CircularSplinePlan, PartGeometry, part_geometry
 from hdcad.kit.coupons import fit_coupons
 from hdcad.kit.documents import PrintedPart, assembly_markdown, bom_csv, bom_rows
 from hdcad.kit.meshes import kit_meshes
 from hdcad.kit.overlap import fit_markdown, fit_report
 from hdcad.kit.pancake import PancakeLayout, dynamic_spline_plan, pancake_geometry, pancake_layout
-from hdcad.kit.settings import KitSettings, check_printable
+from hdcad.kit.settings import BED_KEYS, KitSettings, check_printable, kit_settings
 from hdcad.kit.stack import KitStack, kit_stack
 from hdcad.kit.threemf import write_3mf_objects
 from hdcad.kit.wave_generator import KitWaveGenerator, kit_wave_generator
@@ -80,15 +82,18 @@ def for_printing(mesh, flip: bool):
 
 
 def checked(name: str, mesh, settings: KitSettings) -> KitPart:
-    """Refuse a mesh that is not watertight or does not fit the bed."""
+    """Refuse a mesh that is not watertight (a program error) or does not fit the bed (a
+    DesignError naming the bed's key that is too small)."""
     import manifold3d as m3
     if mesh.status() != m3.Error.NoError or mesh.is_empty():
         raise RuntimeError(f"the {name} mesh is not a valid solid ({mesh.status()})")
     box = mesh.bounding_box()
     size = (float(box[3] - box[0]), float(box[4] - box[1]), float(box[5] - box[2]))
-    if any(s > b for s, b in zip(size, settings.bed, strict=True)):
-        raise RuntimeError(f"the {name} ({size[0]:.1f} x {size[1]:.1f} x {size[2]:.1f} mm) does not "
-                           f"fit the {' x '.join(f'{b:g}' for b in settings.bed)} mm bed")
+    for key, s, b in zip(BED_KEYS, size, settings.bed, strict=True):
+        if s > b:
+            raise DesignError(key, f"= {b:g} mm: the {name} ({size[0]:.1f} x {size[1]:.1f} x "
+                              f"{size[2]:.1f} mm) does not fit the "
+                              f"{' x '.join(f'{v:g}' for v in settings.bed)} mm bed")
     return KitPart(name, f"{file_stem(name)}.stl", size, mesh.num_tri())
 
 
@@ -111,8 +116,9 @@ class KitPlan:
 
 
 def plan_kit(sol: Solution, settings: KitSettings | None = None) -> KitPlan:
-    """The kit of a solved design, every printability problem a DesignError naming its key."""
-    settings = settings or KitSettings()
+    """The kit of a solved design, every printability problem a DesignError naming its key;
+    ``settings``: the design's own (:func:`~hdcad.kit.settings.kit_settings`) unless given."""
+    settings = settings or kit_settings(sol.design)
     motor = check_printable(sol.design, settings)
     g = part_geometry(sol)
     layout = pancake_layout(g)

@@ -1,47 +1,45 @@
-"""Kit settings (what the design file does not hold yet) and the printability checks.
+"""Kit settings (the design's ``[kit]`` table and the coupon compensations) and the printability
+checks.
 
-:class:`KitSettings` carries the kit's own choices with defaults: fit-coupon compensations, the
-printer's bed, the sleeve limits of the flexible bearing.  :func:`kit_motor` picks the stepper
-motor from the design's input bore, and :func:`check_printable` refuses a design a maker cannot
-print and run, each problem one :class:`~hdcad.errors.DesignError` naming the design key.
+:class:`KitSettings` carries the kit's own choices: the design file's ``[kit]`` table
+(:class:`~hdcad.design.params.KitParams`: the printer's bed, the print settings, the sleeve
+limits of the flexible bearing, the coupons, the housing's plate and the coupling's collar) and
+the fit-coupon compensations, which the command line chooses (``--compensations``).
+:func:`kit_settings` makes them for a design, :func:`kit_motor` picks the stepper motor from the
+design's input bore, and :func:`check_printable` refuses a design a maker cannot print and run,
+each problem one :class:`~hdcad.errors.DesignError` naming the design key.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
+from hdcad.design.params import KitParams
 from hdcad.design.resolve import Design
 from hdcad.errors import DesignError
 from hdcad.kit.standard_parts import MOTORS, Motor
 
 DEFAULT_COMPENSATIONS = (-0.1, 0.0, 0.1)
 COMPENSATION_LIMIT = 0.5          # mm: a larger XY compensation is a printer fault, not a fit
-MIN_PRINTED_MODULE = 0.5          # mm: smaller teeth do not print with a 0.4 mm nozzle
+MIN_PRINTED_MODULE = 0.5          # mm: the smallest printed teeth the kit makes, whatever the nozzle
+MODULE_PER_NOZZLE = 1.25          # and no module below 1.25 nozzle widths (0.5 mm at 0.4 mm)
+BED_KEYS = ("kit.bed_x", "kit.bed_y", "kit.bed_height")     # the design keys of ``bed``, in order
 
 
-@dataclass(frozen=True)
-class KitSettings:
-    """Choices of the printed kit (mm).
-
-    ``compensations``: XY compensations of the fit coupons (-0.1, 0, +0.1); ``bed``: the
-    printer's bed (x, y) and its build height; ``press_fit``: largest difference between the
-    flexspline bore and the bearing's outer diameter taken as a direct press fit; a larger gap is
-    filled by a printed sleeve ``min_sleeve`` .. ``max_sleeve`` thick; ``coupon_teeth``: teeth
-    per coupon; ``coupon_height``: coupon thickness; ``layer_height``, ``nozzle``: the print
-    settings the compensation assumes (written into ASSEMBLY.md)."""
+@dataclass(frozen=True, kw_only=True)
+class KitSettings(KitParams):
+    """Choices of the printed kit (mm): the design's ``[kit]`` table (the fields of
+    :class:`~hdcad.design.params.KitParams`, each a key of :mod:`hdcad.design.schema` with its
+    meaning and range) and ``compensations``, the XY compensations of the fit coupons."""
 
     compensations: tuple[float, ...] = DEFAULT_COMPENSATIONS
-    bed: tuple[float, float, float] = (220.0, 220.0, 250.0)
-    press_fit: float = 0.05
-    min_sleeve: float = 0.8
-    max_sleeve: float = 3.0
-    coupon_teeth: int = 5
-    coupon_height: float = 4.0
-    layer_height: float = 0.2
-    nozzle: float = 0.4
-    housing_thickness: float = 5.0
-    collar_length: float = 7.0
+
+
+def kit_settings(design: Design, compensations: tuple[float, ...] = DEFAULT_COMPENSATIONS) -> KitSettings:
+    """The kit settings of ``design`` (its ``[kit]`` table) with the coupons' ``compensations``."""
+    return KitSettings(**dataclasses.asdict(design.kit), compensations=compensations)
 
 
 def parse_compensations(text: str) -> tuple[float, ...]:
@@ -83,17 +81,32 @@ def check_printable(design: Design, settings: KitSettings) -> Motor:
     if wg.type not in ("cosine", "elliptical-cam"):
         raise DesignError("wave_generator.type", f"= {wg.type!r}: the kit builds a cam wave "
                           "generator on a thin-section bearing; use 'cosine' or 'elliptical-cam'")
-    if design.module < MIN_PRINTED_MODULE:
+    least = max(MIN_PRINTED_MODULE, MODULE_PER_NOZZLE * settings.nozzle)
+    if design.module < least:
         raise DesignError("gear.module", f"= {design.module:g} mm: printed teeth need a module of at "
-                          f"least {MIN_PRINTED_MODULE:g} mm")
+                          f"least {least:g} mm ({MODULE_PER_NOZZLE:g} nozzle widths, kit.nozzle = "
+                          f"{settings.nozzle:g} mm; never below {MIN_PRINTED_MODULE:g} mm)")
     if not cs.bolt_count:
         raise DesignError("circular_spline.bolt_count", "= 0: the kit bolts the circular spline "
                           "to the housing; give 3 or more bolts")
-    bed_x, bed_y, bed_z = settings.bed
-    if cs.outer_diameter > min(bed_x, bed_y):
-        raise DesignError("circular_spline.outer_diameter", f"= {cs.outer_diameter:.4g} mm does not "
-                          f"fit the {bed_x:g} x {bed_y:g} mm bed")
-    if fs.length > bed_z:
-        raise DesignError("flexspline.length", f"= {fs.length:.4g} mm exceeds the {bed_z:g} mm "
-                          "build height")
+    if settings.coupon_teeth > design.z1 // 4:
+        raise DesignError("kit.coupon_teeth", f"= {settings.coupon_teeth}: a coupon is at most a "
+                          f"quarter of the flexspline ({design.z1 // 4} of its {design.z1} teeth)")
+    check_bed(design, settings)
     return kit_motor(design)
+
+
+def check_bed(design: Design, settings: KitSettings) -> None:
+    """Refuse a bed smaller than the circular spline (the widest printed part) or lower than the
+    flexspline, naming the bed's key."""
+    od, length = design.circular_spline.outer_diameter, design.flexspline.length
+    bed_x, bed_y, bed_z = settings.bed
+    for key, side in zip(BED_KEYS[:2], (bed_x, bed_y), strict=True):
+        if od > side:
+            raise DesignError(key, f"= {side:g} mm: the circular spline (outer diameter {od:.4g} mm) "
+                              f"does not fit the {bed_x:g} x {bed_y:g} mm bed; give the printer's "
+                              "bed or a smaller circular_spline.outer_diameter")
+    if length > bed_z:
+        raise DesignError(BED_KEYS[2], f"= {bed_z:g} mm: the flexspline ({length:.4g} mm long) does "
+                          "not fit under it; give the printer's build height or a narrower "
+                          "flexspline.face_width")

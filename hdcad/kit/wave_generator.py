@@ -100,7 +100,8 @@ def choose_bearing(bore_diameter: float, max_width: float, settings: KitSettings
         raise DesignError("gear.module", f"flexspline bore {bore_diameter:.3f} mm: no 618xx/67xx "
                           f"bearing {max_width:g} mm wide or less fits it directly or through a "
                           f"{settings.min_sleeve:g}..{settings.max_sleeve:g} mm sleeve (nearest "
-                          f"{near.designation}, D {near.outer:g} mm); change gear.module or z_flex")
+                          f"{near.designation}, D {near.outer:g} mm); change gear.module or z_flex, or "
+                          "kit.min_sleeve / kit.max_sleeve")
     _, _, bearing, sleeve = min(fits, key=lambda f: (f[0], f[1]))
     return BearingChoice(bearing, sleeve, 2 if 2 * bearing.width <= max_width else 1)
 
