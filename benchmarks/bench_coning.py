@@ -6,7 +6,8 @@ faces stray from the exact section profiles at the lofted sections and between t
 build times (rim solid, whole `hdcad build`).
 
 Run: python benchmarks/bench_coning.py [template ...]   (default: the default cup and a hat)
-     python benchmarks/bench_coning.py --step            (the STEP figures of the default cup only)
+     python benchmarks/bench_coning.py --step [n]        (the STEP figures of the default cup only,
+                                                          n equally spaced sections, 21 by default)
 """
 
 import subprocess
@@ -16,11 +17,13 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
+
 import hdcad
 from hdcad.checks import check_3d
 from hdcad.design import default_design
 from hdcad.design.templates import load_template
-from hdcad.solver.coning import REFERENCE_SECTIONS, coned_teeth
+from hdcad.solver.coning import REFERENCE_SECTIONS, coned_teeth, rim_positions
 
 
 def reference_options(name, design):
@@ -53,26 +56,53 @@ def volume_checks(name, design, positions=64):
               f"max volume {res.max_overlap_volume:.3g} mm^3", flush=True)
 
 
-def step_figures(name, design, sections=21):
-    """The STEP rim through ``sections`` sections: deviation from the exact profiles of the
-    sections of an independent run with twice as many (those lofted through and those midway,
-    which the faces were not lofted through), the rim solid's time, the whole build's."""
+def profile_distance(a, b) -> float:
+    """Largest distance (mm) from a section's exact points (flanks at every level) to another
+    run's polyline of the same section: how exact the reference is."""
+    from hdcad.geometry.coned import segment_distance
+    worst = 0.0
+    for side in ("right", "left"):
+        p, q = a.flank_points(side), b.flank_points(side)
+        d = np.min([segment_distance(p, q[k], q[k + 1]) for k in range(len(q) - 1)], axis=0)
+        worst = max(worst, float(d.max()))
+    return worst
+
+
+def step_figures(name, design, sections=21, build=True):
+    """The STEP rim through the sections of :func:`rim_positions` (``sections`` equally spaced
+    and more near the section the CS is synthesized for): deviation from the exact profiles of
+    an independent run through those sections and the ones midway between them (its own
+    levels), at the lofted sections and midway (which the faces were not lofted through); the
+    reference checked against a run with twice the levels; the rim solid's time, the whole
+    build's."""
     from hdcad.cad.coned_rim import rim_solid, section_deviation, tooth_surfaces
     from hdcad.geometry.coned import coned_rim_plan
     sol = hdcad.solve(design)
-    plan = coned_rim_plan(coned_teeth(design, sections), chord_tol=design.export.chordal_tolerance)
-    ref = coned_teeth(design, 2 * sections - 1)
+    zs = rim_positions(design, sections)
+    t = time.perf_counter()
+    teeth = coned_teeth(design, z=zs)
+    dt = time.perf_counter() - t
+    plan = coned_rim_plan(teeth, chord_tol=design.export.chordal_tolerance)
+    print(f"{name} STEP rim: {zs.size} sections ({sections} equally spaced and "
+          f"{zs.size - sections} near the CS section), coned_teeth {dt:.2f} s, "
+          f"{plan.paths.shape[1]} points a pitch", flush=True)
+    mid = 0.5 * (zs[1:] + zs[:-1])
+    ref = coned_teeth(design, z=np.sort(np.concatenate([zs, mid])))
+    finer = coned_teeth(design, z=mid, levels_per_segment=160)
+    exact = max(profile_distance(f, r) for f, r in zip(finer.sections, ref.sections[1::2], strict=True))
+    print(f"{name} reference against twice the levels (midway sections): {exact * 1e3:.3f} um", flush=True)
     faces = tooth_surfaces(plan)
     for label, picked in (("at the lofted sections", ref.sections[0::2]),
                           ("midway between them", ref.sections[1::2])):
         worst = section_deviation(faces, replace(ref, sections=picked))
-        print(f"{name} STEP rim, {sections} sections, {plan.paths.shape[1]} points a pitch: deviation "
-              f"{label} {worst['deviation_mm'] * 1e3:.2f} um at z {worst['z']:.2f} mm, "
-              f"r {worst['radius']:.4f} mm", flush=True)
+        print(f"{name} STEP rim faces: deviation {label} {worst['deviation_mm'] * 1e3:.2f} um at "
+              f"z {worst['z']:.2f} mm, r {worst['radius']:.4f} mm", flush=True)
     t = time.perf_counter()
     rim = rim_solid(plan)
     print(f"{name} STEP rim solid ({sol.design.z1} teeth): {time.perf_counter() - t:.1f} s, "
           f"valid {rim.is_valid}", flush=True)
+    if not build:
+        return
     exe = Path(sys.executable).with_name("hdcad")
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
@@ -83,8 +113,8 @@ def step_figures(name, design, sections=21):
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] == ["--step"]:
-        step_figures("default", default_design())
+    if sys.argv[1:2] == ["--step"]:
+        step_figures("default", default_design(), *map(int, sys.argv[2:3]))
         sys.exit(0)
     names = sys.argv[1:] or ["default", "size20-ratio100-hat"]
     for n in names:

@@ -95,3 +95,24 @@ def test_cadquery_flexspline_of_a_coned_cup_is_the_coned_one(built):
     area = outer_area(bd.Shape.cast(shape.wrapped), z)
     assert area == pytest.approx(outer_area(out["coned"], z), abs=1e-6)
     assert area < outer_area(out["prismatic"], z) - 0.5
+
+
+def test_step_faces_follow_exact_profiles_between_the_lofted_sections(built):
+    """The coned rim's B-spline faces stay within 0.5 um of the exact section profiles midway
+    between the sections they were lofted through (issue 11), and at those sections: the exact
+    profiles from an independent ``coned_teeth`` run at those positions (its own radius levels,
+    every level, not the plan's thinned points).  The same measure puts the design (uncut)
+    tooth tens of micrometres off the faces near the open end, so it sees the cut."""
+    from dataclasses import replace
+
+    from hdcad.cad.coned_rim import section_deviation, tooth_surfaces
+    from hdcad.solver.coning import coned_teeth
+    sol, _, plan, _ = built
+    faces = tooth_surfaces(plan)
+    mid = 0.5 * (plan.z[1:] + plan.z[:-1])
+    exact = coned_teeth(sol.design, z=np.sort(np.concatenate([plan.z, mid])))
+    between = replace(exact, sections=exact.sections[1::2])
+    assert section_deviation(faces, between)["deviation_mm"] < 0.5e-3
+    assert section_deviation(faces, replace(exact, sections=exact.sections[0::2]))["deviation_mm"] < 0.5e-3
+    design = replace(exact, sections=[s.unmodified() for s in exact.sections[-2:]])
+    assert section_deviation(faces, design)["deviation_mm"] > 10e-3

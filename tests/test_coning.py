@@ -176,7 +176,8 @@ def test_volume_check_agrees_with_2d_slices(small):
 def test_build_meshes_the_per_section_teeth(small, tmp_path):
     """``hdcad build`` of a cup with per-section teeth: a watertight flexspline mesh whose slices
     near the open end and at the middle enclose the areas of those sections' tooth rings
-    (shoelace of the plan's outlines), the open end's smaller (its teeth are cut)."""
+    (shoelace of the plan's mesh outlines, and of its full outlines within the perimeter times
+    the chordal tolerance), the open end's smaller (its teeth are cut)."""
     import trimesh
 
     from hdcad.cad import mesh as M
@@ -196,7 +197,11 @@ def test_build_meshes_the_per_section_teeth(small, tmp_path):
         z = float(plan.z[i]) - (1e-4 if i == plan.sections - 1 else 0.0)
         outer = max((np.asarray(p) for p in fs.slice(z).to_polygons()), key=shoelace)
         areas.append(shoelace(outer))
-        assert areas[-1] == pytest.approx(shoelace(plan.ring(i)), rel=2e-5)
+        assert areas[-1] == pytest.approx(shoelace(plan.mesh_rings()[i]), rel=2e-5)
+        ring = plan.ring(i)
+        perimeter = np.hypot(*(ring - np.roll(ring, 1, axis=0)).T).sum()
+        tol = small.export.chordal_tolerance * perimeter
+        assert abs(shoelace(ring) - shoelace(plan.mesh_rings()[i])) < tol
     tooth = (areas[0] - areas[1]) / plan.teeth
     assert tooth > 0.5 * 30e-3 * (sol.profile.tip_radius - sol.profile.root_radius)   # cut > 15 um deep
 
@@ -223,3 +228,29 @@ def test_print_compensation_on_per_section_teeth_is_refused(tmp_path):
     assert r.returncode == 2, r.stderr
     assert r.stderr.strip().count("\n") == 0 and "print.xy_compensation" in r.stderr
     assert not out.exists() or not any(p.suffix == ".stl" for p in out.iterdir())
+
+
+def test_feature_levels_put_each_feature_at_one_index_in_every_section():
+    """Per-section levels (issue 11, the coned STEP): a flat whose apex moves linearly along the
+    face and occurs in only part of it gets the same level indices in every section, a level
+    0.2 um below and 0.4 um above the apex where it occurs and the same line continued where it
+    does not; a fixed radius is a level of every section; the levels rise and stay between the
+    first and last base level."""
+    from hdcad.solver.coning import FLAT_LEVEL_MM, feature_levels
+    base = np.linspace(39.55, 40.3, 241)
+    z = np.linspace(52.0, 64.0, 7)
+    apex = np.full((z.size, 2), np.nan)
+    occurs = z >= 58.0
+    apex[occurs, 0] = 39.6749 - 0.0086 * (z[occurs] - 58.0)          # one group: a flat
+    levels, features = feature_levels(base, apex, z, fixed=[39.99])
+    assert len(features) == 2 and levels.shape[0] == z.size
+    assert np.all(np.diff(levels, axis=1) > 0)
+    assert np.all(levels[:, 0] == base[0]) and np.all(levels[:, -1] == base[-1])
+    lo, hi = levels[:, features[0]], levels[:, features[1]]
+    line = 39.6749 - 0.0086 * (z - 58.0)                              # continued below 58 mm
+    assert lo == pytest.approx(line - FLAT_LEVEL_MM, abs=1e-9)
+    assert hi == pytest.approx(line + 2 * FLAT_LEVEL_MM, abs=1e-9)
+    fixed = np.flatnonzero(np.isclose(levels[0], 39.99, atol=1e-12))
+    assert fixed.size == 1 and np.all(levels[:, fixed[0]] == 39.99)
+    # no section is sparser than the base levels between the features
+    assert np.diff(levels, axis=1).max() <= np.diff(base).max() + 1e-12

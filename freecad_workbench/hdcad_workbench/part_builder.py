@@ -26,7 +26,7 @@ import FreeCAD as App
 import numpy as np
 import Part
 
-from hdcad.geometry.coned import ConedRimPlan, drive_geometry
+from hdcad.geometry.coned import ConedRimPlan, drive_geometry, mean_chord_parameters
 from hdcad.geometry.parts import (
     CircularSplinePlan,
     FlexsplinePlan,
@@ -254,45 +254,47 @@ def piece_surface(curves, z) -> Part.BSplineSurface:
     return surface
 
 
-def piece_curves(plan: ConedRimPlan, oversample: int = 2) -> list[list[Part.Edge]]:
-    """Per stretch of a smooth piece of the pitch, its curve in every section, all
-    parameterised alike: cubic B-splines through ``oversample`` times as many points as the plan
-    gives, spread evenly along the plan's polyline (:func:`even_points`), at their fractions of
-    its length, each piece cut into stretches of at most :data:`STRETCH_SPANS` spans.
+def piece_curves(plan: ConedRimPlan) -> list[list[Part.Edge]]:
+    """Per stretch of a piece of the pitch, its curve in every section, all parameterised
+    alike: cubic B-splines through the plan's points at the parameters every section shares
+    (:func:`~hdcad.geometry.coned.mean_chord_parameters`, as the STEP's curves), each piece cut
+    at the plan's breaks (the feature points: a corner there in every section), each stretch's
+    cubic cut at its knots into edges of at most :data:`STRETCH_SPANS` spans.
 
     Curves that share their knots let one surface run through them with one curve's poles per
-    section (splines through the plan's own points, each parameterised by its own chord lengths
-    as OCC does, give every section's knots to merge: 319 poles across a 17-point flank, and
-    sewing the default cup's rim takes 21 s instead of 2).  The plan's points are a polyline
-    (flank levels thinned to the chordal tolerance, pairs of levels 0.4 um apart at the tooth's
-    flats, corners where a cut meets the design flank): a spline through them overshoots by
-    several micrometres, one through points evenly spread on it stays within 1.5 um of it
-    (0.5 um with four times the points).  And OCC integrates a planar face's area (the rim's
-    end faces: volumes too) with a fixed number of points per edge, whatever its spans: an edge
-    of 106 spans put 0.6 mm^2 into an end face of 700 mm^2; 16 spans leave it below 1e-5 of it."""
+    section (splines each parameterised by its own chord lengths, as OCC does by default, give
+    every section's knots to merge: 319 poles across a 17-point flank, and sewing the default
+    cup's rim takes 21 s instead of 2).  The plan keeps the points a cubic through them needs to
+    stay within 0.3 um of the exact section (:func:`~hdcad.geometry.coned.kept_levels`).  And
+    OCC integrates a planar face's area (the rim's end faces: volumes too) with a fixed number
+    of points per edge, whatever its spans: an edge of 106 spans put 0.6 mm^2 into an end face
+    of 700 mm^2; 16 spans leave it below 1e-5 of it."""
     out = []
-    for k in range(len(plan.corners) - 1):
-        count = oversample * (len(plan.pieces(0)[k]) - 1)
-        fractions = np.linspace(0.0, 1.0, count + 1)
-        bounds = np.linspace(0, count, -(-count // STRETCH_SPANS) + 1).round().astype(int)
-        points = [even_points(plan.pieces(i)[k], fractions) for i in range(plan.sections)]
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-            curves = []
+    for k, brk in enumerate(plan.piece_breaks()):
+        points = [plan.pieces(i)[k] for i in range(plan.sections)]
+        params = mean_chord_parameters(points, brk)
+        ends = [0, *brk, len(params) - 1]
+        for a, b in zip(ends[:-1], ends[1:], strict=True):
+            whole = []
             for i in range(plan.sections):
                 z = float(plan.z[i])
                 curve = Part.BSplineCurve()
+                # points 1e-6 mm apart (a feature's levels squeezed at the tip where it does
+                # not occur) are distinct: a tolerance below that
                 curve.interpolate([V(float(x), float(y), z) for x, y in points[i][a:b + 1]],
-                                  Parameters=[float(f) for f in fractions[a:b + 1]])
-                curves.append(curve.toShape())
-            out.append(curves)
+                                  Parameters=[float(f) for f in params[a:b + 1]], Tolerance=1e-9)
+                whole.append(curve)
+            # the stretch's cubic cut at its own knots (the STEP's curve, in shorter edges)
+            cuts = np.linspace(a, b, -(-(b - a) // STRETCH_SPANS) + 1).round().astype(int)
+            for c0, c1 in zip(cuts[:-1], cuts[1:], strict=True):
+                part = []
+                for curve in whole:
+                    piece = curve.copy()
+                    if (c0, c1) != (a, b):
+                        piece.segment(float(params[c0]), float(params[c1]))
+                    part.append(piece.toShape())
+                out.append(part)
     return out
-
-
-def even_points(polyline, fractions) -> np.ndarray:
-    """Points on ``polyline`` (``(n, 2)``) at ``fractions`` of its length from its start."""
-    lengths = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(polyline, axis=0).T))])
-    at = np.asarray(fractions) * lengths[-1]
-    return np.column_stack([np.interp(at, lengths, polyline[:, 0]), np.interp(at, lengths, polyline[:, 1])])
 
 
 def coned_rim_faces(plan: ConedRimPlan, bore_radius: float) -> tuple[list[Part.Face], Part.Wire]:

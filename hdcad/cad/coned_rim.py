@@ -1,49 +1,45 @@
 """The toothed rim of a coned flexspline: teeth that vary along the face.
 
-build123d: every smooth piece of every tooth (root lands, flanks, tip land) is one B-spline
-surface through that piece's section curves (a loft through the section wires of
-:class:`~hdcad.geometry.coned.ConedRimPlan`, OCCT ``BRepOffsetAPI_ThruSections``).  Each section
-curve (:func:`section_edge`) is cubic through the section's points at parameters shared by every
-section (:func:`piece_parameters`: the loft needs no knots of its own, a 42 MB STEP for the
-default cup instead of 250 MB) with a corner where the removed region meets the flank.  The
-rim (:func:`rim_solid`) is tooth 0's faces turned to every tooth, the end faces and the bore,
+build123d: every piece of every tooth (root lands, flanks, tip land) is one B-spline surface
+through that piece's section curves (:func:`piece_surface`: each column of their poles a cubic
+in z, so the face passes through every section curve exactly).  Each section curve
+(:func:`section_edge`) is cubic through the section's points of
+:class:`~hdcad.geometry.coned.ConedRimPlan` at parameters shared by every section
+(:func:`piece_parameters`) with a corner (C0 knot) at the plan's breaks, the feature points
+(where the tip land's step or a trace's apex cuts the flank), which are the same points in
+every section: every section's curve of a piece has
+the same knots and a surface point between sections follows the features.  The rim
+(:func:`rim_solid`) is tooth 0's faces turned to every tooth, the end faces and the bore,
 sewn.  :func:`section_deviation` measures how far the faces stray from exact section profiles
-(of sections they were lofted through, or of others), which says how many sections the loft
-needs.
+(of sections they were lofted through, or of others): for the default cup 0.27 um at the
+sections and 0.30 um midway (``benchmarks/bench_coning.py --step``).
 
 manifold3d: the same sections triangulated (:func:`hdcad.geometry.coned.band_mesh`) into a
-watertight mesh for STL/3MF.
+watertight mesh for STL/3MF, through the points a polyline within the chordal tolerance needs
+(``ConedRimPlan.mesh_points``).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
 import build123d as bd
 import numpy as np
 from scipy.spatial import cKDTree
 
-from hdcad.geometry.coned import ConedRimPlan, band_mesh, inner_arc
-from hdcad.solver.coning import ConedTeeth, polar_points, sharp_vertices
+from hdcad.geometry.coned import ConedRimPlan, band_mesh, inner_arc, mean_chord_parameters
+from hdcad.solver.coning import ConedTeeth, polar_points
 
 
 def piece_parameters(plan: ConedRimPlan) -> list[np.ndarray]:
-    """One parameter per point of each smooth piece, the same at every section (the mean of the
-    sections' normalized chord lengths): every section's curve of a piece then has about the
-    same knots, so the loft through them keeps their poles (curves with knots of their own made
-    the loft insert every section's knots in every curve: tooth faces of thousands of poles,
-    a 250 MB STEP for the default cup)."""
-    out = []
-    for piece in range(len(plan.corners) - 1):
-        stack = np.stack([plan.pieces(i)[piece] for i in range(plan.sections)])
-        seg = np.hypot(*np.diff(stack, axis=1).transpose(2, 0, 1))
-        cum = np.concatenate([np.zeros((stack.shape[0], 1)), np.cumsum(seg, axis=1)], axis=1)
-        out.append((cum / np.maximum(cum[:, -1:], 1e-300)).mean(axis=0))
-    return out
-
-
-SHARP_TURN = math.radians(20.0)   # a section's curve has a corner where its points turn more
+    """One parameter per point of each piece, the same at every section (the mean of the
+    sections' normalized chord lengths, :func:`~hdcad.geometry.coned.mean_chord_parameters`,
+    as the plan's thinning assumed): every section's curve of a piece then has the same knots,
+    so one surface runs through them with one curve's poles per section (curves with knots of
+    their own made OCCT's loft insert every section's knots in every curve: tooth faces of
+    thousands of poles, a 250 MB STEP for the default cup)."""
+    return [mean_chord_parameters([plan.pieces(i)[piece] for i in range(plan.sections)], brk)
+            for piece, brk in enumerate(plan.piece_breaks())]
 
 
 def _interpolated(points, z: float, params):
@@ -60,30 +56,56 @@ def _interpolated(points, z: float, params):
     return curve.Curve()
 
 
-def section_edge(points, z: float, params) -> bd.Edge:
+def section_edge(points, z: float, params, breaks: Sequence[int] = ()) -> bd.Edge:
     """One piece of a section as one B-spline edge at level ``z`` through ``points`` at
-    ``params``: cubic between the points where it turns sharply (:data:`SHARP_TURN`, where the
-    removed region meets the flank), a corner (C0 knot) at those (a cubic through a corner
-    overshoots it by microns)."""
+    ``params``: cubic between the ``breaks`` (indices of the plan's feature points, the same in
+    every section, where a flat or a trace's apex cuts the flank), a corner (C0 knot) at those
+    (a cubic through a corner overshoots it by microns).  The knots are the parameters alone
+    (never merged where two stretches happen to meet smoothly), so every section's curve of a
+    piece has the same knots."""
     from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
-    from OCP.GeomConvert import GeomConvert_CompCurveToBSplineCurve
-    ends = [0, *sharp_vertices(np.asarray(points), SHARP_TURN).tolist(), len(points) - 1]
-    joined = None
-    for a, b in zip(ends[:-1], ends[1:], strict=True):
-        curve = _interpolated(points[a:b + 1], z, params[a:b + 1])
-        if joined is None:
-            joined = GeomConvert_CompCurveToBSplineCurve(curve)
-        elif not joined.Add(curve, 1e-7, True, False):
-            raise RuntimeError("a section's curve pieces do not join")
-    assert joined is not None                   # a piece has two points or more
-    return bd.Edge(BRepBuilderAPI_MakeEdge(joined.BSplineCurve()).Edge())
+    ends = [0, *breaks, len(points) - 1]
+    curves = [_interpolated(points[a:b + 1], z, params[a:b + 1])
+              for a, b in zip(ends[:-1], ends[1:], strict=True)]
+    return bd.Edge(BRepBuilderAPI_MakeEdge(joined_cubic(curves)).Edge())
+
+
+def joined_cubic(curves):
+    """One cubic B-spline of consecutive B-spline curves (each ending where the next begins,
+    parameters continuing): every curve raised to degree 3, a C0 knot at every joint."""
+    from OCP.Geom import Geom_BSplineCurve
+    from OCP.TColgp import TColgp_Array1OfPnt
+    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+    poles: list = []
+    knots: list[float] = []
+    mults: list[int] = []
+    for c in curves:
+        if c.Degree() < 3:
+            c.IncreaseDegree(3)
+        p = [c.Pole(k) for k in range(1, c.NbPoles() + 1)]
+        kn = [c.Knot(k) for k in range(1, c.NbKnots() + 1)]
+        m = [c.Multiplicity(k) for k in range(1, c.NbKnots() + 1)]
+        if poles:
+            mults[-1] = 3                      # the joint: C0
+            p, kn, m = p[1:], kn[1:], m[1:]
+        poles += p
+        knots += kn
+        mults += m
+    arr_p = TColgp_Array1OfPnt(1, len(poles))
+    arr_k, arr_m = TColStd_Array1OfReal(1, len(knots)), TColStd_Array1OfInteger(1, len(knots))
+    for k, pole in enumerate(poles):
+        arr_p.SetValue(k + 1, pole)
+    for k, (knot, mult) in enumerate(zip(knots, mults, strict=True)):
+        arr_k.SetValue(k + 1, float(knot))
+        arr_m.SetValue(k + 1, int(mult))
+    return Geom_BSplineCurve(arr_p, arr_k, arr_m, 3)
 
 
 def section_wire(plan: ConedRimPlan, i: int, teeth: Sequence[int] | None = None) -> bd.Wire:
     """Section ``i`` as a wire at its level: one B-spline edge per smooth piece
     (:func:`section_edge`), for the teeth given (all by default: a closed wire)."""
-    one = [section_edge(p, plan.z[i], par) for p, par in zip(plan.pieces(i), piece_parameters(plan),
-                                                              strict=True)]
+    one = [section_edge(p, plan.z[i], par, brk) for p, par, brk in
+           zip(plan.pieces(i), piece_parameters(plan), plan.piece_breaks(), strict=True)]
     ks = range(plan.teeth) if teeth is None else teeth
     return bd.Wire([e.rotate(bd.Axis.Z, -360.0 * k / plan.teeth) for k in ks for e in one])
 
@@ -139,13 +161,55 @@ def inside_out(solid: bd.Shape) -> bool:
 
 
 def tooth_surfaces(plan: ConedRimPlan, sections: int | None = None) -> list[bd.Face]:
-    """The B-spline faces of tooth 0 (one per smooth piece) through ``sections`` sections."""
+    """The B-spline faces of tooth 0 (one per smooth piece) through ``sections`` sections
+    (:func:`piece_surface`)."""
     idx = loft_indices(plan, sections)
     faces: list[bd.Face] = []
-    for piece, params in enumerate(piece_parameters(plan)):
-        wires = [bd.Wire([section_edge(plan.pieces(i)[piece], plan.z[i], params)]) for i in idx]
-        faces += bd.Shell.make_loft(wires).faces()
+    for piece, (params, brk) in enumerate(zip(piece_parameters(plan), plan.piece_breaks(), strict=True)):
+        edges = [section_edge(plan.pieces(i)[piece], plan.z[i], params, brk) for i in idx]
+        faces.append(piece_surface(edges, plan.z[idx]))
     return faces
+
+
+def piece_surface(edges: Sequence[bd.Edge], z) -> bd.Face:
+    """The B-spline face through section curves sharing their knots (``edges``, one per level
+    ``z``): each column of their poles interpolated across the levels by a cubic in ``z``, so
+    that the face's section at each level is that level's curve exactly and a point between
+    levels moves along the face as smoothly as the sections' points do.  (OCCT's loft makes
+    the surface of degree 8 across the sections: it overshoots between them by microns where
+    the cut begins.)"""
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeFace
+    from OCP.Geom import Geom_BSplineSurface
+    from OCP.GeomAPI import GeomAPI_Interpolate
+    from OCP.TColgp import TColgp_Array2OfPnt, TColgp_HArray1OfPnt
+    from OCP.TColStd import TColStd_HArray1OfReal
+    curves = [BRep_Tool.Curve_s(e.wrapped, 0.0, 1.0) for e in edges]
+    first = curves[0]
+    knots = [first.Knot(k) for k in range(1, first.NbKnots() + 1)]
+    for c in curves[1:]:
+        if c.NbPoles() != first.NbPoles() or not np.allclose(
+                [c.Knot(k) for k in range(1, c.NbKnots() + 1)], knots, atol=1e-12, rtol=0.0):
+            raise RuntimeError("the section curves of a piece do not share their knots")
+    par = TColStd_HArray1OfReal(1, len(curves))
+    for i, h in enumerate(z):
+        par.SetValue(i + 1, float(h))
+    columns = []
+    for j in range(1, first.NbPoles() + 1):
+        pts = TColgp_HArray1OfPnt(1, len(curves))
+        for i, c in enumerate(curves):
+            pts.SetValue(i + 1, c.Pole(j))
+        column = GeomAPI_Interpolate(pts, par, False, 1e-9)
+        column.Perform()
+        columns.append(column.Curve())
+    across = columns[0]
+    poles = TColgp_Array2OfPnt(1, first.NbPoles(), 1, across.NbPoles())
+    for j, col in enumerate(columns):
+        for i in range(1, col.NbPoles() + 1):
+            poles.SetValue(j + 1, i, col.Pole(i))
+    surface = Geom_BSplineSurface(poles, first.Knots(), across.Knots(), first.Multiplicities(),
+                                  across.Multiplicities(), first.Degree(), across.Degree())
+    return bd.Face(BRepBuilderAPI_MakeFace(surface, 1e-7).Face())
 
 
 def iso_section(face: bd.Face, z: float, count: int = 4000) -> np.ndarray:
@@ -200,7 +264,7 @@ def rim_mesh(plan: ConedRimPlan, inner_radius: float | None = None):
     """The toothed rim as a watertight manifold3d mesh through every section, its bore at
     ``inner_radius`` (the plan's by default)."""
     import manifold3d as m3
-    rings = plan.rings()
+    rings = plan.mesh_rings()
     r_in = plan.rim_inner_radius if inner_radius is None else inner_radius
     verts, tris = band_mesh(rings, inner_arc(rings, r_in), plan.z, closed=True)
     mesh = m3.Mesh(vert_properties=verts.astype(np.float32), tri_verts=tris.astype(np.uint32))

@@ -1,11 +1,13 @@
-"""Section profiles of a coned flexspline's toothed rim, for the CAD back ends (numpy only).
+"""Section profiles of a coned flexspline's toothed rim, for the CAD back ends (numpy, scipy).
 
 :func:`hdcad.solver.coning.coned_teeth` generates the flexspline tooth of every axial section;
-:class:`ConedRimPlan` holds them as one-pitch paths with the same points at every section (the
-same radius levels, the same land and tip counts), so that a B-spline surface or a mesh can run
-through corresponding points from section to section.  :func:`band_mesh` triangulates such a
-stack of polar graphs into a closed, consistently oriented mesh (the ring of the whole rim or
-the sector of one tooth).
+:class:`ConedRimPlan` holds them as one-pitch paths with corresponding points at every section
+(the same level indices, each feature at the same index: :func:`hdcad.solver.coning.feature_levels`;
+the same land and tip counts), so that a B-spline surface or a mesh can run through
+corresponding points from section to section.  :func:`kept_levels` keeps the levels a cubic
+through them needs (0.3 um) and a polyline needs (the chordal tolerance).  :func:`band_mesh`
+triangulates such a stack of polar graphs into a closed, consistently oriented mesh (the ring
+of the whole rim or the sector of one tooth).
 
 Frames as in :mod:`hdcad.geometry.outlines`: gear axis at the origin, angles clockwise from +y,
 tooth 0 centred on +y, one pitch from ``-pi / z1`` to ``pi / z1``.
@@ -17,11 +19,14 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.interpolate import make_interp_spline
 
 from hdcad.geometry.outlines import rotate
 from hdcad.geometry.parts import PartGeometry, part_geometry
 from hdcad.solver import Solution
-from hdcad.solver.coning import ConedTeeth, SectionTooth, coned_teeth, polar_points
+from hdcad.solver.coning import ConedTeeth, SectionTooth, coned_teeth, polar_points, rim_positions
+
+SPLINE_TOL_MM = 3e-4   # a section's cubic through the kept levels keeps this close to all levels
 
 
 @dataclass(frozen=True)
@@ -29,8 +34,14 @@ class ConedRimPlan:
     """The toothed rim of a coned flexspline as section profiles.
 
     ``paths[i]`` is the one-pitch outline of section ``i`` at ``z[i]`` (mm from the diaphragm),
-    ordered by angle; ``corners`` are the indices where its smooth pieces meet (root land, left
-    flank, tip land, right flank, root land; the lands only when the tooth has them)."""
+    ordered by angle; ``corners`` are the indices where its pieces meet (root land, left flank,
+    tip land, right flank, root land; the lands only when the tooth has them); ``breaks`` the
+    indices inside the flanks where every section's curve has a corner: the feature levels of
+    :func:`hdcad.solver.coning.feature_levels` (where a flat or a trace's apex cuts the
+    flank), the same points in every section, so that the curves of a piece break at the same
+    parameters and a surface through them follows the features.  The paths hold the points a
+    cubic through them needs (:func:`kept_levels`); ``mesh_points`` those a polyline needs
+    (all when empty), for the meshes."""
 
     teeth: int
     z: np.ndarray                  # (n_sections,)
@@ -40,6 +51,8 @@ class ConedRimPlan:
     rim_inner_radius: float
     root_radius: float
     tip_radius: float
+    breaks: tuple[int, ...] = ()   # path indices inside the pieces where the curves break
+    mesh_points: tuple[int, ...] = ()   # path indices a polyline within the chord tolerance needs
 
     @property
     def sections(self) -> int:
@@ -50,6 +63,11 @@ class ConedRimPlan:
         c = self.corners
         return [self.paths[i, c[k]:c[k + 1] + 1] for k in range(len(c) - 1)]
 
+    def piece_breaks(self) -> list[list[int]]:
+        """Per piece, the indices (into the piece's points) where its curve breaks."""
+        c = self.corners
+        return [[b - c[k] for b in self.breaks if c[k] < b < c[k + 1]] for k in range(len(c) - 1)]
+
     def ring(self, i: int) -> np.ndarray:
         """Closed polygon (no repeated point) of section ``i``'s whole toothed outline, ordered
         clockwise (by increasing angle)."""
@@ -59,6 +77,12 @@ class ConedRimPlan:
         """Every section's :meth:`ring`, ``(n_sections, teeth * (n_points - 1), 2)``."""
         return np.stack([self.ring(i) for i in range(self.sections)])
 
+    def mesh_rings(self) -> np.ndarray:
+        """Every section's whole outline through the :attr:`mesh_points` only (closed polygons
+        as :meth:`rings`), for the meshes."""
+        pick = list(self.mesh_points) if self.mesh_points else slice(None)
+        return np.stack([ring_of(self.paths[i, pick], self.teeth) for i in range(self.sections)])
+
 
 def ring_of(pitch_path, teeth: int) -> np.ndarray:
     """``teeth`` copies of an open one-pitch path (its last point is the next pitch's first)."""
@@ -66,9 +90,10 @@ def ring_of(pitch_path, teeth: int) -> np.ndarray:
     return np.vstack([rotate(pitch_path[:-1], k * step) for k in range(teeth)])
 
 
-def section_path(tooth: SectionTooth, keep: np.ndarray, tip_points: int,
-                 land_points: int) -> tuple[np.ndarray, tuple[int, ...]]:
-    """One section's pitch path through the flank levels ``keep`` and its piece corners."""
+def section_path(tooth: SectionTooth, keep: np.ndarray, tip_points: int, land_points: int,
+                 features=()) -> tuple[np.ndarray, tuple[int, ...], tuple[int, ...]]:
+    """One section's pitch path through the flank levels ``keep``, its piece corners and the
+    path indices of the levels ``features`` (which ``keep`` holds) on both flanks."""
     half_pitch = math.pi / tooth.z1
     r = tooth.radii[keep]
     left = polar_points(r, tooth.left[keep])                       # root -> tip
@@ -89,45 +114,142 @@ def section_path(tooth: SectionTooth, keep: np.ndarray, tip_points: int,
         parts.append(polar_points(np.full(a1.size, tooth.radii[0]), a1))
     path = np.vstack(parts)
     corners.append(len(path) - 1)
-    return path, tuple(dict.fromkeys(corners))
+    breaks = flank_path_indices(keep, features, n, len(tip))
+    return path, tuple(dict.fromkeys(corners)), tuple(breaks)
 
 
-def common_levels(sections: list[SectionTooth], tol: float) -> np.ndarray:
-    """Indices of the radius levels that keep every section's flanks within ``tol`` (mm) of
-    their full polylines (greedy; the first and last level always kept)."""
-    r = sections[0].radii
-    flanks = np.stack([polar_points(r, getattr(s, side)) for s in sections for side in ("right", "left")])
-    keep, i, n = [0], 0, r.size
-    while i < n - 1:
-        j = i + 2
-        while j < n:
-            a, b = flanks[:, i], flanks[:, j]
-            ab = b - a
-            rel = flanks[:, i + 1:j] - a[:, None]
-            length = np.maximum(np.hypot(ab[:, 0], ab[:, 1]), 1e-300)[:, None]
-            dev = np.abs(rel[..., 0] * ab[:, None, 1] - rel[..., 1] * ab[:, None, 0]) / length
-            if dev.max() > tol:
-                break
-            j += 1
-        i = j - 1
-        keep.append(i)
-    return np.array(keep)
+def flank_path_indices(keep, levels, lead: int, tip: int) -> list[int]:
+    """Path indices (sorted) of the points at ``levels`` (which ``keep`` holds) on both flanks
+    of a :func:`section_path` through ``keep`` with ``lead`` root land points before the left
+    flank and ``tip`` tip land points between the flanks."""
+    at = np.searchsorted(keep, np.asarray(levels, int))
+    right_root = lead + 2 * len(keep) + tip - 1
+    return sorted([lead + int(j) for j in at] + [right_root - int(j) for j in at])
 
 
-def coned_rim_plan(coned: ConedTeeth, chord_tol: float = 1e-4, tip_points: int = 24,
-                   land_points: int = 12) -> ConedRimPlan:
-    """The rim plan of a coned flexspline; flank levels thinned to ``chord_tol`` (mm) in every
-    section alike."""
+def kept_levels(sections: list[SectionTooth], features, chord_tol: float,
+                spline_tol: float | None = SPLINE_TOL_MM, among=None) -> np.ndarray:
+    """Indices of the radius levels the plan keeps, the same in every section: the first and
+    the last, every feature level (``features``, where the curves break), and as many others as
+    every section's flanks need so that the polyline through the kept points stays within
+    ``chord_tol`` (mm) of the full one (the meshes), and the cubic through them between breaks
+    (parametrized by chord length, as :mod:`hdcad.cad.coned_rim` makes it) within ``spline_tol``
+    (the B-spline surfaces; None: no such bound).  Distances are to segments, not lines.
+    ``among``: the levels to choose from (all by default; it must hold the first, the last and
+    the features)."""
+    n = sections[0].radii.size
+    among = np.arange(n) if among is None else np.asarray(among, int)
+    breaks = np.union1d([0, n - 1], np.asarray(features, int))
+    kept = np.union1d(breaks, among[::max(1, among.size // 4)])
+    flanks = [polar_points(s.radii, ang) for s in sections for ang in (s.right, s.left)]
+    while True:
+        bad = np.zeros(kept.size - 1, bool)
+        params = mean_chord_parameters([full[kept] for full in flanks],
+                                       np.searchsorted(kept, breaks[1:-1]).tolist())
+        for full in flanks:
+            bad |= polyline_spans_off(full, kept, chord_tol)
+            if spline_tol is not None:
+                bad |= spline_spans_off(full, kept, params, breaks, spline_tol)
+        lo = np.searchsorted(among, kept[:-1], "right")
+        hi = np.searchsorted(among, kept[1:], "left")
+        wide = bad & (hi > lo)
+        if not wide.any():
+            return kept
+        kept = np.union1d(kept, among[(lo[wide] + hi[wide]) // 2])
+
+
+def polyline_spans_off(full, kept, tol: float) -> np.ndarray:
+    """Per span between consecutive ``kept`` points of the polyline ``full``, whether a point
+    it skips lies farther than ``tol`` from the span's segment."""
+    skipped = np.setdiff1d(np.arange(kept[0], kept[-1] + 1), kept)
+    span = np.searchsorted(kept, skipped) - 1
+    d = segment_distance(full[skipped], full[kept[span]], full[kept[span + 1]])
+    bad = np.zeros(kept.size - 1, bool)
+    bad[span[d > tol]] = True
+    return bad
+
+
+def mean_chord_parameters(paths, breaks=()) -> np.ndarray:
+    """Parameters for the points of ``paths`` (one piece in every section, the same point
+    count) that every section's curve shares: at the ``breaks`` (point indices) the mean over
+    the sections of the normalized chord length, and between two breaks the mean of each
+    section's chord length normalized over that stretch (so that a stretch whose share of the
+    piece varies along the face, a flat that widens, is still parametrized as in each
+    section)."""
+    stack = np.stack(paths)
+    cum = np.concatenate([np.zeros((stack.shape[0], 1)),
+                          np.cumsum(np.hypot(*np.diff(stack, axis=1).transpose(2, 0, 1)), axis=1)], axis=1)
+    whole = (cum / np.maximum(cum[:, -1:], 1e-300)).mean(axis=0)
+    ends = [0, *breaks, stack.shape[1] - 1]
+    out = whole.copy()
+    for a, b in zip(ends[:-1], ends[1:], strict=True):
+        part = cum[:, a:b + 1] - cum[:, a:a + 1]
+        frac = (part / np.maximum(part[:, -1:], 1e-300)).mean(axis=0)
+        out[a:b + 1] = whole[a] + frac * (whole[b] - whole[a])
+    return out
+
+
+def spline_spans_off(full, kept, params, breaks, tol: float) -> np.ndarray:
+    """Per span between consecutive ``kept`` points, whether a point of ``full`` in it lies
+    farther than ``tol`` from the cubic through the kept points at ``params`` (between
+    consecutive ``breaks``, not-a-knot ends, as OCCT's interpolation).  Each
+    skipped point's nearest curve point is found by Newton's method from its place along the
+    span's chord."""
+    bad = np.zeros(kept.size - 1, bool)
+    for a, b in zip(breaks[:-1], breaks[1:], strict=True):
+        inside = (kept >= a) & (kept <= b)
+        run, t = kept[inside], params[inside]
+        first = int(np.searchsorted(kept, a))
+        if run.size < 3:                          # a line
+            bad[first:first + run.size - 1] |= polyline_spans_off(full, run, tol)
+            continue
+        pts = full[run]
+        curve = make_interp_spline(t, pts, k=min(3, run.size - 1))
+        d1, d2 = curve.derivative(1), curve.derivative(2)
+        skipped = np.setdiff1d(np.arange(a, b + 1), run)
+        span = np.searchsorted(run, skipped) - 1
+        frac = (skipped - run[span]) / (run[span + 1] - run[span])
+        u = t[span] + frac * (t[span + 1] - t[span])
+        target = full[skipped]
+        for _ in range(4):
+            off, v, w = curve(u) - target, d1(u), d2(u)
+            u = u - np.einsum("ij,ij->i", off, v) / (np.einsum("ij,ij->i", v, v)
+                                                     + np.einsum("ij,ij->i", off, w))
+            u = np.clip(u, t[span], t[span + 1])
+        d = np.hypot(*(curve(u) - target).T)
+        bad[first + span[d > tol]] = True
+    return bad
+
+
+def segment_distance(points, a, b) -> np.ndarray:
+    """Distance from each of ``points`` ``(m, 2)`` to the segments ``a``-``b`` (one segment, or
+    one per point)."""
+    ab = b - a
+    t = np.clip(np.sum((points - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-300),
+                0.0, 1.0)
+    return np.hypot(*(points - a - t[..., None] * ab).T)
+
+
+def coned_rim_plan(coned: ConedTeeth, chord_tol: float = 1e-4, tip_points: int = 8,
+                   land_points: int = 12, spline_tol: float | None = SPLINE_TOL_MM) -> ConedRimPlan:
+    """The rim plan of a coned flexspline: the flank levels :func:`kept_levels` keeps
+    (``chord_tol``, ``spline_tol``, mm), the same in every section, breaking at the features."""
     fs = coned.design.flexspline
-    keep = common_levels(coned.sections, chord_tol)
+    keep = kept_levels(coned.sections, coned.features, chord_tol, spline_tol)
+    polyline = kept_levels(coned.sections, coned.features, chord_tol, None, among=keep)
     paths: list[np.ndarray] = []
     corners: tuple[int, ...] = ()
+    breaks: tuple[int, ...] = ()
     for s in coned.sections:
-        path, corners = section_path(s, keep, tip_points, land_points)
+        path, corners, breaks = section_path(s, keep, tip_points, land_points, coned.features)
         paths.append(path)
+    lead = corners[1] if len(corners) > 4 else 0          # root land points before the left flank
+    skipped = flank_path_indices(keep, np.setdiff1d(keep, polyline), lead, tip_points - 2)
+    mesh_points = tuple(int(i) for i in np.setdiff1d(np.arange(paths[0].shape[0]), skipped))
     style_inner = fs.inner_radius + (fs.wall_thickness if fs.style != "ring" else 0.0)
     return ConedRimPlan(coned.design.z1, coned.z, np.array([s.scale for s in coned.sections]),
-                        np.stack(paths), corners, style_inner, fs.root_radius, fs.tip_radius)
+                        np.stack(paths), corners, style_inner, fs.root_radius, fs.tip_radius, breaks,
+                        mesh_points)
 
 
 # --- meshes --------------------------------------------------------------------------------
@@ -184,7 +306,7 @@ def coned_geometry(sol: Solution, g: PartGeometry | None = None,
     ``flexspline.cs_section`` (that of ``sol`` for the bearing centre).  ``g`` is
     ``part_geometry(sol)`` when not given."""
     g = part_geometry(sol) if g is None else g
-    teeth = coned_teeth(sol.design, sections)
+    teeth = coned_teeth(sol.design, z=rim_positions(sol.design, sections))
     if teeth.reference_scale != 1.0:
         g = replace(g, circular_spline=part_geometry(teeth.solution).circular_spline)
     return g, coned_rim_plan(teeth, chord_tol=sol.design.export.chordal_tolerance)

@@ -22,11 +22,15 @@ is cut with the level circles.  A crossing where the CS material begins (walking
 circle) bounds the right flank, one where it ends the left flank; the nearest crossings to the
 tooth axis over all ``phi`` (refined by a parabola through the three samples at the minimum)
 are the envelope.  Levels are spaced evenly in the design flank's arc length, so that the
-linear interpolation between them keeps the design flank to well below 0.1 um.
+linear interpolation between them keeps the design flank to well below 0.1 um; each section
+has its own levels (:func:`feature_levels`), the features (the tip land's step, the traces'
+apexes, the design flank's segment junctions) at the same level index in every section, so that
+point ``k`` of the sections moves smoothly along the face (the CAD surfaces run through it).
 """
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass, field
 
@@ -47,8 +51,10 @@ THIN_TOL_MM = 1e-5          # the CS polyline is thinned to this chordal error
 CONTACT_TOL_MM = 1e-3       # a flank closer than this to the CS is in contact
 PHI_STEP_DEG = 0.2          # sampling of each section's motion
 LEVELS_PER_SEGMENT = 80     # radius levels per flank segment (60 leaves 0.55 um on m = 0.81 mm)
-FLAT_LEVEL_MM = 2e-4        # levels this far below and above a tip-land flat
+FLAT_LEVEL_MM = 2e-4        # a level this far below a flat or apex, one twice this far above
 REACH_MARGIN_MM = 0.01      # CS vertices this far beyond the tooth's reach still count
+APEX_CLUSTER_MM = 5e-3      # apexes closer than this (mean radii) are one feature of the levels
+LEVEL_GAP_MM = 1e-6         # the least distance between two levels of a section
 
 
 # --- the coning law ---------------------------------------------------------------------------
@@ -140,20 +146,46 @@ def section_kinematics(design: Design, scale: float) -> Kinematics:
     return build_kinematics(design.with_values({"wave_generator.w0_coeff": w0c * float(scale)}))
 
 
-def reference_scale(design: Design, law: ConingLaw, reference: str | float) -> float:
-    """``w/w0`` of the section the CS is synthesized for: one of :data:`REFERENCE_SECTIONS` or
-    an axial position (mm from the diaphragm/flange) on the face."""
+def reference_z(design: Design, reference: str | float) -> float:
+    """Axial position (mm from the diaphragm/flange) of the section the CS is synthesized for:
+    one of :data:`REFERENCE_SECTIONS` or a position on the face."""
     z0, z1 = teeth_span(design)
     where = {"bearing-centre": bearing_centre_z(design), "open-end": z1, "inner-end": z0}
     if isinstance(reference, str):
         if reference not in where:
             raise DesignError("flexspline.cs_section", f"= {reference!r} is not one of "
                               f"{', '.join(REFERENCE_SECTIONS)}")
-        return float(law(where[reference]))
+        return float(where[reference])
     if not z0 <= reference <= z1:
         raise DesignError("flexspline.cs_section", f"= {reference:g} mm is off the face "
                           f"[{z0:g}, {z1:g}] mm")
-    return float(law(reference))
+    return float(reference)
+
+
+def reference_scale(design: Design, law: ConingLaw, reference: str | float) -> float:
+    """``w/w0`` of the section the CS is synthesized for (:func:`reference_z`)."""
+    return float(law(reference_z(design, reference)))
+
+
+def rim_positions(design: Design, sections: int = 21, reference: str | float | None = None) -> np.ndarray:
+    """Axial positions of the sections a coned rim's surfaces run through: ``sections`` equally
+    spaced across the face, the section the CS is synthesized for (the design's
+    ``flexspline.cs_section`` by default), and two more each side of it, a quarter and half a
+    spacing away.  There the cut begins from nothing and its depth grows like the square root
+    of the distance along the face (the CS's tip corner enters the tooth's tip corner); a cubic
+    across the face through sections ``h`` apart misses such a start by about
+    ``0.2 a sqrt(h)`` (``a`` about 3.6 um/sqrt(mm) on the default cup: 0.58 um midway between
+    21 sections, 0.6 mm apart), and a quarter spacing keeps it below 0.3 um; elsewhere the
+    features move smoothly and 0.6 mm leaves 0.2 um (see ``benchmarks/bench_coning.py
+    --step``)."""
+    z0, z1 = teeth_span(design)
+    grid = np.linspace(z0, z1, sections)
+    zr = reference_z(design, design.flexspline.cs_section if reference is None else reference)
+    h = (z1 - z0) / (sections - 1)
+    extra = zr + h * np.array([-0.5, -0.25, 0.0, 0.25, 0.5])
+    extra = extra[(extra >= z0 - 1e-9) & (extra <= z1 + 1e-9)]
+    far = np.abs(extra[:, None] - grid[None, :]).min(axis=1) > h / 8
+    return np.sort(np.concatenate([grid, np.clip(extra[far], z0, z1)]))
 
 
 # --- the coned flexspline ---------------------------------------------------------------------
@@ -163,7 +195,8 @@ class ConedTeeth:
 
     ``solution`` is the solve of the reference section (its ``cs_outline`` is the CS, its
     ``profile`` the design tooth); ``sections`` run from the inner end of the face to the open
-    end."""
+    end, each with its own radius levels, ``features`` the level indices (the same in every
+    section) where the flanks have a corner (:func:`feature_levels`)."""
 
     design: Design
     law: ConingLaw
@@ -171,6 +204,7 @@ class ConedTeeth:
     reference_scale: float
     solution: Solution
     sections: list[SectionTooth]
+    features: tuple[int, ...] = ()      # level indices where the flanks break (feature_levels)
 
     @property
     def z(self) -> np.ndarray:
@@ -192,11 +226,12 @@ class ConedTeeth:
 
 
 def coned_teeth(design: Design, sections: int = 21, reference: str | float | None = None,
-                law: ConingLaw | None = None, **generator_options) -> ConedTeeth:
+                law: ConingLaw | None = None, *, z=None, **generator_options) -> ConedTeeth:
     """Synthesize the CS for the ``reference`` section (the design's ``flexspline.cs_section``
     by default) and generate the flexspline tooth of ``sections`` equally spaced sections across
-    the face (inner end to open end)."""
-    if sections < 2:
+    the face (inner end to open end), or of the sections at ``z`` (mm, increasing) if given
+    (:func:`rim_positions`)."""
+    if z is None and sections < 2:
         raise DesignError("sections", f"= {sections} must be 2 or more")
     law = law or coning_law(design)
     reference = design.flexspline.cs_section if reference is None else reference
@@ -206,17 +241,140 @@ def coned_teeth(design: Design, sections: int = 21, reference: str | float | Non
         {"wave_generator.w0_coeff": design.wave_generator.w0_coeff * s_ref})
     sol = solve(ref_design)
     z0, z1 = teeth_span(design)
-    zs = np.linspace(z0, z1, sections)
+    zs = np.linspace(z0, z1, sections) if z is None else np.asarray(z, float)
     gen = ToothGenerator(sol.profile, sol.cs_outline, design.z2, **generator_options)
-    # levels just below and above each section's flats and apexes (see ToothGenerator.apex_radii)
-    apex = np.concatenate([gen.apex_radii(section_kinematics(design, float(law(z)))) for z in zs])
-    extra = np.concatenate([apex - FLAT_LEVEL_MM, apex + FLAT_LEVEL_MM])
-    if extra.size:
-        gen = ToothGenerator(sol.profile, sol.cs_outline, design.z2, extra_radii=extra,
-                             **generator_options)
-    teeth = [gen.section(section_kinematics(design, float(law(z))), float(z), float(law(z)))
-             for z in zs]
-    return ConedTeeth(design, law, reference, s_ref, sol, teeth)
+    kins = [section_kinematics(design, float(law(z))) for z in zs]
+    apex = np.stack([gen.apex_by_group(kin) for kin in kins])
+    levels, features = feature_levels(gen.radii, apex, zs, gen.junction_radii)
+    teeth = [gen.at_levels(lev).section(kin, float(z), float(law(z)))
+             for lev, kin, z in zip(levels, kins, zs, strict=True)]
+    return ConedTeeth(design, law, reference, s_ref, sol, teeth, features)
+
+
+# --- radius levels that follow the features ---------------------------------------------------
+def feature_levels(base, apex, z, fixed=(), delta: float = FLAT_LEVEL_MM,
+                   cluster_mm: float = APEX_CLUSTER_MM) -> tuple[np.ndarray, tuple[int, ...]]:
+    """Every section's radius levels, each feature at the same level index in every section.
+
+    ``base`` are the generator's levels (increasing), ``apex`` ``(n_sections, n_groups)`` the
+    apex radius of each CS group per section (:meth:`ToothGenerator.apex_by_group`, NaN where
+    it stays out of the tooth), ``z`` the sections' axial positions, ``fixed`` radii that are
+    features of every section (one level each: the design flank's segment junctions, where
+    its curvature jumps, which a cubic through levels on both sides would round off).  Any
+    other feature is a cluster of apexes (groups whose mean radii lie within ``cluster_mm``: the
+    tip land's flat, the CS root corners' traces): its levels run evenly from ``delta`` below
+    its lowest apex to ``2 delta`` above its highest, one more than its distinct apexes (more
+    than ``1.5 delta`` apart), the same number in every section.  In a section where a feature
+    does not occur its radii are continued from the sections that have it (linear in ``z``),
+    kept on the flank.
+    Between features the base levels are spread the same way in every section (as many as the
+    widest section's stretch needs to be as dense as the base levels, spread as the base
+    levels are).  Then level ``k`` moves smoothly along the face, and a surface through point
+    ``k`` of every section follows the features (levels shared by all sections put a flat's
+    bottom level at one section on the cut flank at the next).  Returns ``(levels (n_sections,
+    n_levels), level indices of the apex clusters' levels)``: the section curves break there
+    (the fixed levels need none: the flank is tangent-continuous there, and a break costs the
+    CAD faces poles and the boolean with the body seconds)."""
+    base = np.asarray(base, float)
+    n = len(z)
+    spans = feature_spans(apex, np.asarray(z, float), delta, cluster_mm)
+    fixed_spans = [(np.full(n, float(r)), np.full(n, float(r)), 1) for r in fixed]
+    breaking = [True] * len(spans) + [False] * len(fixed_spans)
+    spans += fixed_spans
+    if not spans:
+        return np.tile(base, (n, 1)), ()
+    order = np.argsort([float(np.mean(span[0])) for span in spans], kind="stable")
+    spans = [spans[k] for k in order]
+    breaks = np.concatenate([[breaking[k]] * spans[j][2] for j, k in enumerate(order)])
+    feats = np.hstack([np.linspace(lo, hi, count, axis=1) for lo, hi, count in spans])
+    feats = spread_within(feats, base[0], base[-1], LEVEL_GAP_MM)
+    knots = np.column_stack([np.full(n, base[0]), feats, np.full(n, base[-1])])
+    # between two knots, levels as dense as the base levels there in the widest section (in
+    # fractional base-level index, evenly: the base levels' own spread, which keeps the design
+    # flank's linear interpolation fine)
+    index = np.interp(knots, base, np.arange(base.size))
+    counts = np.ceil(np.diff(index, axis=1).max(axis=0)).astype(int) - 1
+    rows, features = [], []
+    for i in range(n):
+        parts, pos = [knots[i, :1]], 1
+        for j, count in enumerate(counts):
+            u = np.linspace(index[i, j], index[i, j + 1], max(count, 0) + 2)[1:-1]
+            parts += [np.interp(u, np.arange(base.size), base), knots[i, j + 1:j + 2]]
+            pos += u.size
+            if i == 0 and j < counts.size - 1 and breaks[j]:
+                features.append(pos)
+            pos += 1
+        rows.append(np.concatenate(parts))
+    levels = np.stack(rows)
+    if np.any(np.diff(levels, axis=1) <= 0):
+        raise RuntimeError("the per-section levels are not increasing")
+    return levels, tuple(features)
+
+
+def feature_spans(apex, z, delta: float, cluster_mm: float) -> list[tuple[np.ndarray, np.ndarray, int]]:
+    """The features of :func:`feature_levels` as ``(lowest level, highest level, count)`` per
+    section, lowest feature first."""
+    apex = np.asarray(apex, float)
+    seen = np.flatnonzero(np.isfinite(apex).any(axis=0))
+    if not seen.size:
+        return []
+    mean = np.array([np.mean(apex[np.isfinite(apex[:, g]), g]) for g in seen])
+    order = np.argsort(mean)
+    clusters = [[seen[order[0]]]]
+    for k, gap in zip(order[1:], np.diff(mean[order]), strict=True):
+        if gap > cluster_mm:
+            clusters.append([])
+        clusters[-1].append(seen[k])
+    spans = []
+    for c in clusters:
+        a = apex[:, c]
+        found = np.isfinite(a).any(axis=1)
+        lo = np.where(found, np.min(np.where(np.isfinite(a), a, np.inf), axis=1), np.nan) - delta
+        hi = np.where(found, np.max(np.where(np.isfinite(a), a, -np.inf), axis=1), np.nan) + 2 * delta
+        # where the feature does not occur: its lowest level continued, its width the mean
+        width = float(np.mean((hi - lo)[found]))
+        lo = continued(z, lo)
+        hi = np.where(found, hi, lo + width)
+        # a level about 2 delta above each distinct apex of the cluster (the CS root corners'
+        # lie 2 delta apart; a tip land's and its end corners' are one), none near one: just
+        # above an apex the cut's width at a level jumps (the trace's apex leaves a groove
+        # about delta deep whose width grows like the square root of the height above the
+        # apex), so a level there moves erratically along the face
+        distinct = max(distinct_count(row[np.isfinite(row)], 1.5 * delta) for row in a[found])
+        spans.append((lo, hi, distinct + 1))
+    return spans
+
+
+def distinct_count(values, gap: float) -> int:
+    """How many groups ``values`` fall into when neighbours closer than ``gap`` are one."""
+    v = np.sort(np.asarray(values, float))
+    return int(1 + np.count_nonzero(np.diff(v) > gap)) if v.size else 0
+
+
+def continued(z, values) -> np.ndarray:
+    """``values`` with the NaN entries filled by the straight line fitted to the others in ``z``
+    (their constant if only one)."""
+    ok = np.isfinite(values)
+    if ok.all():
+        return values
+    if ok.sum() == 1:
+        return np.where(ok, values, values[ok][0])
+    slope, offset = np.polyfit(z[ok], values[ok], 1)
+    return np.where(ok, values, slope * z + offset)
+
+
+def spread_within(levels, lo: float, hi: float, gap: float) -> np.ndarray:
+    """Rows of increasing ``levels`` moved the least so that they lie in ``(lo, hi)`` at least
+    ``gap`` apart from each other and from the ends."""
+    out = np.array(levels, float)
+    m = out.shape[1]
+    for k in range(m):                  # from below: above lo, increasing
+        floor = lo + gap if k == 0 else out[:, k - 1] + gap
+        out[:, k] = np.maximum(out[:, k], floor)
+    for k in range(m - 1, -1, -1):      # from above: below hi
+        ceiling = hi - gap if k == m - 1 else out[:, k + 1] - gap
+        out[:, k] = np.minimum(out[:, k], ceiling)
+    return out
 
 
 # --- per-section teeth ------------------------------------------------------------------------
@@ -326,8 +484,7 @@ class ToothGenerator:
     tooth of a section from that section's kinematics."""
 
     def __init__(self, profile: ToothProfile, cs_outline, z2: int, *,
-                 phi_step_deg: float = PHI_STEP_DEG, levels_per_segment: int = LEVELS_PER_SEGMENT,
-                 extra_radii=()):
+                 phi_step_deg: float = PHI_STEP_DEG, levels_per_segment: int = LEVELS_PER_SEGMENT):
         self.profile = profile
         self.r_m = profile.r_m
         self.z1, self.z2 = profile.z, int(z2)
@@ -338,9 +495,8 @@ class ToothGenerator:
         if np.any(np.diff(radii) <= 0):
             raise DesignError("tooth", "the flank must rise monotonically from root to tip for the "
                               "per-section tooth generation")
-        extra = np.asarray(extra_radii, float)
-        extra = extra[(extra > radii[0]) & (extra < radii[-1])]
-        self.radii = np.unique(np.concatenate([radii, extra]))
+        self.radii = radii
+        self.junction_radii = radii[levels_per_segment * np.arange(1, len(profile.segments))]
         self.design = self.design_angle(self.radii)
         pitch = 2 * math.pi / self.z2
         one = simplify(np.asarray(cs_outline, float), THIN_TOL_MM)
@@ -374,24 +530,44 @@ class ToothGenerator:
         g = prof.point(0.5 * (lo + hi)) + np.array([0.0, self.r_m])
         return np.arctan2(g[..., 0], g[..., 1])
 
-    def apex_radii(self, kin: Kinematics, span_deg: float = 12.0, step_deg: float = 0.01) -> np.ndarray:
+    def at_levels(self, radii) -> ToothGenerator:
+        """This generator with its own radius levels ``radii`` (increasing, the same first and
+        last level): one section's levels (:func:`feature_levels`)."""
+        out = copy.copy(self)
+        out.radii = np.asarray(radii, float)
+        out.design = self.design_angle(out.radii)
+        return out
+
+    def apex_radii(self, kin: Kinematics) -> np.ndarray:
         """Radii (about ``c``) where CS material turns back inside the tooth in the motion
-        ``kin``: the lowest point of the tip land and of every CS corner's trace within the
-        design tooth's width near the major axis (where the tooth sits deepest).  There the cut
-        boundary runs along the levels (a flat, a trace's apex), and a level just below and
-        above each keeps it from falling between levels."""
+        ``kin`` (:meth:`apex_by_group`, those that occur)."""
+        apex = self.apex_by_group(kin)
+        return apex[np.isfinite(apex)]
+
+    def apex_by_group(self, kin: Kinematics, span_deg: float = 12.0, step_deg: float = 0.01) -> np.ndarray:
+        """Per group of CS points (the tip land, then every CS corner), the radius (about ``c``)
+        where it turns back inside the tooth in the motion ``kin``: the lowest point of its trace
+        within the design tooth's width near the major axis (where the tooth sits deepest); NaN
+        for a group whose trace stays out of the tooth.  There the cut boundary runs along the
+        levels (a flat, a trace's apex), and a level just below and above each keeps it from
+        falling between levels."""
         phi = np.radians(np.arange(-span_deg, span_deg + 0.5 * step_deg, step_deg))
         pose = kin.cs_pose(phi)
         land = np.flatnonzero(self.cs_radius < self.cs_min_radius + 1e-6)
-        out = []
-        for group in [land] + [np.array([c]) for c in self.corners]:
-            rows = np.repeat(np.arange(phi.size), group.size)
-            u = self.to_tooth(self.cs[np.tile(group, phi.size)], pose, rows)
-            r, ang = np.hypot(u[:, 0], u[:, 1]), np.abs(np.arctan2(u[:, 0], u[:, 1]))
-            inside = (ang < np.interp(r, self.radii, self.design)) & (r < self.radii[-1])
-            if inside.any():
-                out.append(float(r[inside].min()))
-        return np.array(out)
+        points = np.concatenate([land, self.corners])
+        group = np.concatenate([np.zeros(land.size, int), 1 + np.arange(self.corners.size)])
+        rows = np.repeat(np.arange(phi.size), points.size)
+        u = self.to_tooth(self.cs[np.tile(points, phi.size)], pose, rows)
+        r, ang = np.hypot(u[:, 0], u[:, 1]), np.abs(np.arctan2(u[:, 0], u[:, 1]))
+        # inside the design tooth: the flank between levels exactly (grazing apexes too) where
+        # its chord between levels (within 1e-5 rad of it) cannot tell
+        off = ang - np.interp(r, self.radii, self.design)
+        unsure = np.flatnonzero((np.abs(off) < 1e-5) & (r < self.radii[-1]))
+        inside = np.concatenate([np.flatnonzero((off <= -1e-5) & (r < self.radii[-1])),
+                                 unsure[ang[unsure] < self.design_angle(r[unsure])]])
+        out = np.full(1 + self.corners.size, np.inf)
+        np.minimum.at(out, np.tile(group, phi.size)[inside], r[inside])
+        return np.where(np.isfinite(out), out, np.nan)
 
     # --- the envelope -----------------------------------------------------------------------
     def bounds(self, kin: Kinematics) -> tuple[np.ndarray, LevelBounds]:
