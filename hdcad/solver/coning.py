@@ -139,11 +139,9 @@ def check_section_deformation(design: Design, law: ConingLaw) -> None:
 
 
 def section_kinematics(design: Design, scale: float) -> Kinematics:
-    """The kinematics of a section whose deformation is ``scale`` times the design's."""
-    if scale == 1.0:
-        return build_kinematics(design)
-    w0c = design.wave_generator.w0_coeff
-    return build_kinematics(design.with_values({"wave_generator.w0_coeff": w0c * float(scale)}))
+    """The kinematics of a section whose deformation is ``scale`` times the design's (the law
+    is checked by :func:`check_section_deformation`)."""
+    return build_kinematics(design, w0_scale=scale)
 
 
 def reference_z(design: Design, reference: str | float) -> float:

@@ -20,8 +20,11 @@ def simplify(path, tol):
     while i < n - 1:
         j = i + 2
         while j < n:
-            d, _ = segment_distance(path[i + 1:j], path[i], path[j])
-            if d.max() > tol:
+            a, ab = path[i], path[j] - path[i]
+            rel = path[i + 1:j] - a
+            t = np.clip(rel @ ab / max(float(ab @ ab), 1e-300), 0.0, 1.0)    # the segment's foot
+            off = rel - t[:, None] * ab
+            if (off[:, 0] ** 2 + off[:, 1] ** 2).max() > tol * tol:
                 break
             j += 1
         i = j - 1

@@ -44,13 +44,16 @@ def build_profile(design: Design) -> ToothProfile:
                                                  **asdict(design.tooth))
 
 
-def build_kinematics(design: Design, mating_teeth: int | None = None) -> Kinematics:
+def build_kinematics(design: Design, mating_teeth: int | None = None,
+                     w0_scale: float = 1.0) -> Kinematics:
     """The kinematics of a design (cached by the values it depends on: sweeps and optimisation
     over tooth coefficients reuse one, with its memoised poses), against the circular spline's
-    ``z2`` teeth, or ``mating_teeth`` when given (the dynamic spline's ``z1``)."""
+    ``z2`` teeth, or ``mating_teeth`` when given (the dynamic spline's ``z1``); ``w0_scale``
+    scales the radial deformation (a section of a coned flexspline, already checked to lie in
+    the range of ``wave_generator.w0_coeff``)."""
     wg = design.wave_generator
     z2 = design.z2 if mating_teeth is None else mating_teeth
-    return _kinematics(design.neutral_radius, wg.type, wg.w0, wg.roller_angle_deg,
+    return _kinematics(design.neutral_radius, wg.type, wg.w0 * float(w0_scale), wg.roller_angle_deg,
                        wg.bearing_thickness + design.ds, design.z1, z2, wg.model)
 
 
