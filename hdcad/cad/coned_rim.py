@@ -25,10 +25,10 @@ from collections.abc import Sequence
 
 import build123d as bd
 import numpy as np
-from scipy.spatial import cKDTree
 
 from hdcad.geometry.coned import ConedRimPlan, band_mesh, inner_arc, mean_chord_parameters
 from hdcad.solver.coning import ConedTeeth, polar_points
+from hdcad.solver.polyline import PolylineDistance
 
 
 def piece_parameters(plan: ConedRimPlan) -> list[np.ndarray]:
@@ -245,15 +245,7 @@ def section_deviation(faces: Sequence[bd.Face], teeth: ConedTeeth, tip_points: i
         a = np.linspace(s.left[-1], s.right[-1], tip_points)
         exact = np.vstack([polar_points(s.radii, s.left), polar_points(s.radii, s.right),
                            polar_points(np.full(a.size, s.radii[-1]), a)])
-        dist = np.full(len(exact), np.inf)
-        for c in curves:
-            _, k = cKDTree(c).query(exact)
-            for j in (k - 1, k):                 # the segments either side of the nearest point
-                j = np.clip(j, 0, len(c) - 2)
-                p0, p1 = c[j], c[j + 1]
-                t = np.clip(np.einsum("ij,ij->i", exact - p0, p1 - p0)
-                            / np.maximum(np.einsum("ij,ij->i", p1 - p0, p1 - p0), 1e-300), 0.0, 1.0)
-                dist = np.minimum(dist, np.hypot(*(exact - p0 - t[:, None] * (p1 - p0)).T))
+        dist = np.min([PolylineDistance(c, closed=False).distance(exact) for c in curves], axis=0)
         i = int(dist.argmax())
         if dist[i] > worst["deviation_mm"]:
             worst = {"deviation_mm": float(dist[i]), "z": s.z, "radius": float(np.hypot(*exact[i]))}
