@@ -59,11 +59,11 @@ def volume_checks(name, design, positions=64):
 def profile_distance(a, b) -> float:
     """Largest distance (mm) from a section's exact points (flanks at every level) to another
     run's polyline of the same section: how exact the reference is."""
-    from hdcad.geometry.coned import segment_distance
+    from hdcad.solver.polyline import segment_distance
     worst = 0.0
     for side in ("right", "left"):
         p, q = a.flank_points(side), b.flank_points(side)
-        d = np.min([segment_distance(p, q[k], q[k + 1]) for k in range(len(q) - 1)], axis=0)
+        d = np.min([segment_distance(p, q[k], q[k + 1])[0] for k in range(len(q) - 1)], axis=0)
         worst = max(worst, float(d.max()))
     return worst
 

@@ -87,8 +87,8 @@ _CONED: OrderedDict[str, tuple] = OrderedDict()
 def coned_state(sol, g):
     """``(part geometry, rim plan)`` of the parts as built: for a cup or hat with per-section
     teeth (``flexspline.face_teeth``), the flexspline's section profiles
-    (:class:`~hdcad.geometry.coned.ConedRimPlan`, flank levels thinned to
-    ``export.chordal_tolerance``, as ``hdcad build`` takes them) and the circular spline
+    (:class:`~hdcad.geometry.coned.ConedRimPlan` of
+    :func:`~hdcad.geometry.coned.coned_geometry`, as ``hdcad build`` takes them) and the circular spline
     synthesized for ``flexspline.cs_section``; otherwise ``(g, None)``.  Cached by the design's
     TOML text (the flexspline and the circular spline share one generation, about 3 s for
     the default cup).  Raises :class:`DesignError`."""

@@ -25,6 +25,7 @@ from hdcad.geometry.outlines import rotate
 from hdcad.geometry.parts import PartGeometry, part_geometry
 from hdcad.solver import Solution
 from hdcad.solver.coning import ConedTeeth, SectionTooth, coned_teeth, polar_points, rim_positions
+from hdcad.solver.polyline import segment_distance
 
 SPLINE_TOL_MM = 3e-4   # a section's cubic through the kept levels keeps this close to all levels
 
@@ -163,7 +164,7 @@ def polyline_spans_off(full, kept, tol: float) -> np.ndarray:
     it skips lies farther than ``tol`` from the span's segment."""
     skipped = np.setdiff1d(np.arange(kept[0], kept[-1] + 1), kept)
     span = np.searchsorted(kept, skipped) - 1
-    d = segment_distance(full[skipped], full[kept[span]], full[kept[span + 1]])
+    d, _ = segment_distance(full[skipped], full[kept[span]], full[kept[span + 1]])
     bad = np.zeros(kept.size - 1, bool)
     bad[span[d > tol]] = True
     return bad
@@ -219,15 +220,6 @@ def spline_spans_off(full, kept, params, breaks, tol: float) -> np.ndarray:
         d = np.hypot(*(curve(u) - target).T)
         bad[first + span[d > tol]] = True
     return bad
-
-
-def segment_distance(points, a, b) -> np.ndarray:
-    """Distance from each of ``points`` ``(m, 2)`` to the segments ``a``-``b`` (one segment, or
-    one per point)."""
-    ab = b - a
-    t = np.clip(np.sum((points - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-300),
-                0.0, 1.0)
-    return np.hypot(*(points - a - t[..., None] * ab).T)
 
 
 def coned_rim_plan(coned: ConedTeeth, chord_tol: float = 1e-4, tip_points: int = 8,
@@ -301,8 +293,10 @@ def inner_arc(path, radius: float) -> np.ndarray:
 def coned_geometry(sol: Solution, g: PartGeometry | None = None,
                    sections: int = 21) -> tuple[PartGeometry, ConedRimPlan]:
     """The part geometry of a cup or hat with per-section teeth and its flexspline rim plan:
-    ``(PartGeometry, ConedRimPlan)``.  The rim's flank levels are thinned to the design's
-    ``export.chordal_tolerance``; the circular spline is synthesized for the design's
+    ``(PartGeometry, ConedRimPlan)``, through the sections of :func:`rim_positions`.  The rim
+    keeps the flank levels a cubic needs (:data:`SPLINE_TOL_MM`) and marks those a polyline
+    within the design's ``export.chordal_tolerance`` needs (the meshes); the circular spline is
+    synthesized for the design's
     ``flexspline.cs_section`` (that of ``sol`` for the bearing centre).  ``g`` is
     ``part_geometry(sol)`` when not given."""
     g = part_geometry(sol) if g is None else g
