@@ -23,4 +23,6 @@ class DesignError(ValueError):
     def __init__(self, key: str, message: str):
         self.key = key
         self.message = message
-        super().__init__(f"{key}: {message}" if key else message)
+        # "gear.z_circ = 161 must be ...": a message that starts with the value reads on from the key
+        sep = " " if message.startswith("= ") else ": "
+        super().__init__(f"{key}{sep}{message}" if key else message)

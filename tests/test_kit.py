@@ -419,7 +419,7 @@ def test_larger_bed_builds_with_the_designs_settings(tmp_path, capsys, monkeypat
     path, out = tmp_path / "kit.toml", tmp_path / "out"
     path.write_text(wide.to_toml())
     assert main(["build", str(path), "--kit", "-o", str(out), "--no-plots"]) == 2
-    assert capsys.readouterr().err.startswith("hdcad: error: kit.bed_x: = 220 mm: ") and not out.exists()
+    assert capsys.readouterr().err.startswith("hdcad: error: kit.bed_x = 220 mm: ") and not out.exists()
     changed = {f"kit.{k}": v for k, v in KIT_CHANGED.items() if k not in ("min_sleeve", "max_sleeve")}
     path.write_text(wide.with_values(changed).to_toml())
     assert main(["build", str(path), "--kit", "-o", str(out), "--no-plots"]) == 0
