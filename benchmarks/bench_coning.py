@@ -6,6 +6,11 @@ faces stray from the exact section profiles at the lofted sections and between t
 build times (rim solid, whole `hdcad build`).
 
 Run: python benchmarks/bench_coning.py [template ...]   (default: the default cup and a hat)
+     python benchmarks/bench_coning.py --span [template]  (the worst section's union against the
+                                                          coning across the face, 9 sections)
+     python benchmarks/bench_coning.py --coefficients [n] (n random tooth coefficient sets and w0 on
+                                                          the default cup, 5 sections: the worst
+                                                          section's union and the design section's)
      python benchmarks/bench_coning.py --step [n]        (the STEP figures of the default cup only,
                                                           n equally spaced sections, 21 by default)
 """
@@ -23,7 +28,7 @@ import hdcad
 from hdcad.checks import check_3d
 from hdcad.design import default_design
 from hdcad.design.templates import load_template
-from hdcad.solver.coning import REFERENCE_SECTIONS, coned_teeth, rim_positions
+from hdcad.solver.coning import REFERENCE_SECTIONS, bearing_centre_z, coned_teeth, rim_positions, teeth_span
 
 
 def reference_options(name, design):
@@ -112,7 +117,62 @@ def step_figures(name, design, sections=21, build=True):
               f"flexspline.step {size:.1f} MB", flush=True)
 
 
+def worst_union(design, sections: int) -> tuple[float, float]:
+    """(worst section's contact union, the design section's), deg, CS at the bearing centre."""
+    ct = coned_teeth(design, sections, "bearing-centre")
+    return min(r["union_deg"] for r in ct.rows()), ct.reference_union_deg()
+
+
+def span_figures(name, design, spans=(0.01, 0.02, 0.03, 0.05, 0.075, 0.10)):
+    """The worst section's union when w/w0 runs from 1 - s to 1 + s across the face (a
+    ``coning_table`` through the bearing centre): how much coning the design tooth tolerates."""
+    z0, z1 = teeth_span(design)
+    zc = bearing_centre_z(design)
+    for s in spans:
+        k = s / (0.5 * (z1 - z0))
+        table = [[z0, 1 - k * (zc - z0)], [z1, 1 + k * (z1 - zc)]]
+        worst, ref = worst_union(design.with_values({"flexspline.coning_table": table}), 9)
+        print(f"{name} w/w0 {1 - s:.3f}..{1 + s:.3f} across the face: worst union {worst:.1f} deg = "
+              f"{worst / ref:.2f} of the design section's {ref:.1f} deg", flush=True)
+
+
+COEFFICIENT_RANGES = {"wave_generator.w0_coeff": (0.85, 1.15), "flexspline.tooth.ha": (0.4, 0.8),
+                      "flexspline.tooth.hf": (0.7, 1.1), "flexspline.tooth.s": (1.0, 1.4),
+                      "flexspline.tooth.rho_a": (0.8, 1.6), "flexspline.tooth.rho_f": (0.8, 1.6),
+                      "flexspline.tooth.zeta_deg": (4.0, 16.0)}
+
+
+def coefficient_figures(n: int, seed: int = 1):
+    """Random designs over COEFFICIENT_RANGES on the default cup (its own coning): the worst
+    section's union hardly depends on the tooth, the design section's does."""
+    from hdcad.errors import DesignError
+    rng = np.random.default_rng(seed)
+    base, found = default_design(), []
+    for _ in range(n):
+        values = {k: float(rng.uniform(*b)) for k, b in COEFFICIENT_RANGES.items()}
+        try:
+            found.append(worst_union(base.with_values(values), 5))
+        except DesignError:
+            continue
+    w, ref = np.array(found).T
+    touching = w > 0
+    reach = touching & (w >= 0.7 * ref)
+    print(f"{len(found)} valid designs of {n}; {int(touching.sum())} touch at every section: worst "
+          f"section's union {w[touching].min():.1f}..{w[touching].max():.1f} deg (median "
+          f"{np.median(w[touching]):.1f}), the design section's {ref[touching].min():.1f}.."
+          f"{ref[touching].max():.1f} deg; {int(reach.sum())} reach 0.7 of the design section's"
+          + (f", all with a design section's union of {ref[reach].max():.1f} deg or less" if reach.any()
+             else ""), flush=True)
+
+
 if __name__ == "__main__":
+    if sys.argv[1:2] == ["--span"]:
+        n = sys.argv[2] if len(sys.argv) > 2 else "default"
+        span_figures(n, default_design() if n == "default" else load_template(n))
+        sys.exit(0)
+    if sys.argv[1:2] == ["--coefficients"]:
+        coefficient_figures(*map(int, sys.argv[2:3]))
+        sys.exit(0)
     if sys.argv[1:2] == ["--step"]:
         step_figures("default", default_design(), *map(int, sys.argv[2:3]))
         sys.exit(0)
