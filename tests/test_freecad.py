@@ -234,6 +234,7 @@ def test_wave_generator_turns_with_the_angle(headless):
 
 
 def test_undo_restores_shape_and_properties(headless):
+    assert headless["prismatic_status"] == "ok"        # the set switched to the design tooth first
     u = headless["undo"]
     assert u["changed"] < u["before"]
     assert u["face"] == pytest.approx(0.0) and u["after_undo"] == pytest.approx(u["before"], rel=1e-9)

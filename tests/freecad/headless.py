@@ -20,10 +20,12 @@ res = {"python": sys.version, "errors": {}, "numpy": numpy.__version__, "scipy":
 
 @contextlib.contextmanager
 def step(name):
+    t = time.perf_counter()
     try:
         yield
     except Exception:
         res["errors"][name] = traceback.format_exc()
+    res.setdefault("step_s", {})[name] = round(time.perf_counter() - t, 1)
 
 
 def vol(obj):
@@ -207,6 +209,14 @@ with step("wave generator turns"):
     bb90 = wg.Shape.BoundBox
     res["wg_turn"] = {"x0": bb0.XLength, "y0": bb0.YLength, "x90": bb90.XLength, "y90": bb90.YLength,
                       "placement_angle": float(wg.Placement.Rotation.Angle)}
+
+with step("prismatic teeth"):
+    # the steps from here on test the document's mechanics (undo, the deformed view, profile
+    # swaps), not the coned rim (tests/test_freecad_coned.py): the design tooth along the face
+    # builds in a fraction of the time
+    d.FaceTeeth = "prismatic"
+    doc.recompute()
+    res["prismatic_status"] = d.Status
 
 with step("undo"):
     fs_obj = doc.getObject("Flexspline")
@@ -405,7 +415,7 @@ with step("hat"):
 with step("earlier version"):
     # a document saved with the property names and typed results of the previous release
     doc6 = App.newDocument("old")
-    objs6 = S.make_set(doc6)
+    objs6 = S.make_set(doc6, design_from_dict({"flexspline": {"style": "ring"}}))
     d6 = objs6["design"]
     d6.removeProperty("Width")
     d6.addProperty("App::PropertyDistance", "CircularSplineFaceWidth", "Circular spline", "old")
