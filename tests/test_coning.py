@@ -130,6 +130,34 @@ def test_independent_sweep_never_penetrates_and_touches_where_domains_say(coned,
     assert touched > 10                     # the domains lie in the swept range
 
 
+def test_section_agrees_with_a_ten_times_finer_motion(coned):
+    """The open end's tooth (the CS tip land cuts a step tens of micrometres wide into its
+    flanks there) at every level of its own against the same levels generated from the motion
+    sampled ten times finer (0.02 deg): within 0.3 um on both flanks, and never more than
+    0.05 um fuller (the refined minimum's parabola is kept from overshooting where the bound
+    jumps beside it: unlimited, it cut 8 um too deep just above the step)."""
+    from hdcad.solver.coning import ToothGenerator
+    d, s, sol = coned.design, coned.sections[-1], coned.solution
+    top = coned.features[1]                                     # the step's top level
+    assert (s.design[top] - s.right[top]) * s.radii[top] > 0.02
+    fine = ToothGenerator(sol.profile, sol.cs_outline, d.z2, phi_step_deg=0.02)
+    exact = fine.at_levels(s.radii).section(section_kinematics(d, s.scale))
+    fuller = np.concatenate([s.right - exact.right, exact.left - s.left]) * np.tile(s.radii, 2)
+    assert fuller.max() < 0.05e-3 and -fuller.min() < 0.3e-3
+
+
+def test_refined_minimum_of_a_parabola_and_beside_a_jump():
+    """A parabola's samples give its vertex exactly; beside a jump (a sample far above the
+    others) the refined minimum drops no further than the rise to the other neighbour."""
+    from hdcad.solver.coning import refined_min
+    x = np.arange(-3.0, 4.0)
+    parabola = 2.0 * (x - 0.3) ** 2 + 1.0
+    jump = np.array([9.0, 9.0, 9.0, 10.0, 0.0, 0.1, 0.3])
+    got = refined_min(np.column_stack([parabola, jump]))
+    assert got[0] == pytest.approx(1.0, abs=1e-12)
+    assert -0.1 <= got[1] <= 0.0
+
+
 # --- the 3-D check from volumes -----------------------------------------------------------------
 SMALL = {"gear": {"z_flex": 60, "z_circ": 62}, "flexspline": {"style": "cup"}}
 
@@ -140,11 +168,13 @@ def small():
 
 
 def test_3d_check_clear_with_per_section_teeth_and_interfering_without(small):
-    """The cup with per-section teeth is clear at every section; the same cup with prismatic
-    teeth interferes, deepest at the open end (the check can fail)."""
+    """The cup with per-section teeth is clear at every section, with a margin: its deepest
+    overlap below 0.3 um (0.38 um while the chord across the tip land's ledge cut into the CS's
+    sweep; 0.19 um now); the same cup with prismatic teeth interferes, deepest at the open end
+    (the check can fail)."""
     from hdcad.checks import check_3d
     coned = check_3d(hdcad.solve(small), 6, slices=4)
-    assert coned.modified and not coned.interfering and coned.max_depth < 0.5e-3
+    assert coned.modified and not coned.interfering and coned.max_depth < 0.3e-3
     assert len(coned.sections) == 5 and coned.depth.shape == (6, 5)
     prism = check_3d(hdcad.solve(small.with_values({"flexspline.face_teeth": "prismatic"})), 6, slices=4)
     assert not prism.modified and prism.interfering
@@ -232,25 +262,39 @@ def test_print_compensation_on_per_section_teeth_is_refused(tmp_path):
 
 def test_feature_levels_put_each_feature_at_one_index_in_every_section():
     """Per-section levels (issue 11, the coned STEP): a flat whose apex moves linearly along the
-    face and occurs in only part of it gets the same level indices in every section, a level
-    0.2 um below and 0.4 um above the apex where it occurs and the same line continued where it
-    does not; a fixed radius is a level of every section; the levels rise and stay between the
-    first and last base level."""
-    from hdcad.solver.coning import FLAT_LEVEL_MM, feature_levels
+    face and occurs in only part of it (group 0: the CS tip land, a ledge) gets the same level
+    indices in every section, a level 0.2 um below and 0.02 um above the apex (and three more
+    3.3, 6.7 and 10 um above that, on the cut flank) where it occurs and the same line
+    continued where it does not; two apexes 0.4 um apart get a level 0.4 um above each; a fixed
+    radius is a level of every section, except that one the flat crosses gives way to it; the
+    levels rise and stay between the first and last base level."""
+    from hdcad.solver.coning import FLAT_LEVEL_MM, LEDGE_TOP_MM, feature_levels
     base = np.linspace(39.55, 40.3, 241)
     z = np.linspace(52.0, 64.0, 7)
-    apex = np.full((z.size, 2), np.nan)
+    apex = np.full((z.size, 4), np.nan)
     occurs = z >= 58.0
     apex[occurs, 0] = 39.6749 - 0.0086 * (z[occurs] - 58.0)          # one group: a flat
-    levels, features = feature_levels(base, apex, z, fixed=[39.99])
-    assert len(features) == 2 and levels.shape[0] == z.size
+    apex[:, 2:] = [40.2, 40.2004]                                     # two traces' apexes
+    levels, features = feature_levels(base, apex, z, fixed=[39.65, 39.99])
+    assert len(features) == 5 and levels.shape[0] == z.size
     assert np.all(np.diff(levels, axis=1) > 0)
     assert np.all(levels[:, 0] == base[0]) and np.all(levels[:, -1] == base[-1])
     lo, hi = levels[:, features[0]], levels[:, features[1]]
     line = 39.6749 - 0.0086 * (z - 58.0)                              # continued below 58 mm
     assert lo == pytest.approx(line - FLAT_LEVEL_MM, abs=1e-9)
-    assert hi == pytest.approx(line + 2 * FLAT_LEVEL_MM, abs=1e-9)
+    assert hi == pytest.approx(line + LEDGE_TOP_MM, abs=1e-9)
+    # the traces' levels: evenly from 0.2 um below the lower apex to 0.4 um above the upper
+    for row in levels[:, features[2:]]:
+        assert row == pytest.approx([40.1998, 40.2003, 40.2008], abs=1e-9)
+    for k in (1, 2, 3):
+        above = np.isclose(levels, (hi + k * 0.01 / 3)[:, None], rtol=0, atol=1e-9)
+        assert np.all(above.sum(axis=1) == 1)
     fixed = np.flatnonzero(np.isclose(levels[0], 39.99, atol=1e-12))
     assert fixed.size == 1 and np.all(levels[:, fixed[0]] == 39.99)
+    # the flat crosses 39.65 at z = 60.9 mm: beyond it the fixed level lies 0.2 um below the flat's
+    crossed = np.flatnonzero(np.isclose(levels[0], 39.65, atol=1e-12))
+    assert crossed.size == 1
+    assert levels[:, crossed[0]] == pytest.approx(np.minimum(39.65, lo - FLAT_LEVEL_MM), abs=1e-12)
+    assert np.count_nonzero(levels[:, crossed[0]] < 39.65) == 2         # z = 62, 64 mm
     # no section is sparser than the base levels between the features
     assert np.diff(levels, axis=1).max() <= np.diff(base).max() + 1e-12

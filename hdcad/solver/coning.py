@@ -20,12 +20,16 @@ and ``left(r) < 0`` (clockwise from +y).  The CS outline (a few pitches, the pol
 ``THIN_TOL_MM``) is mapped into the tooth frame at every sampled ``phi``; each of its segments
 is cut with the level circles.  A crossing where the CS material begins (walking clockwise on the
 circle) bounds the right flank, one where it ends the left flank; the nearest crossings to the
-tooth axis over all ``phi`` (refined by a parabola through the three samples at the minimum)
-are the envelope.  Levels are spaced evenly in the design flank's arc length, so that the
-linear interpolation between them keeps the design flank to well below 0.1 um; each section
-has its own levels (:func:`feature_levels`), the features (the tip land's step, the traces'
-apexes, the design flank's segment junctions) at the same level index in every section, so that
-point ``k`` of the sections moves smoothly along the face (the CAD surfaces run through it).
+tooth axis over all ``phi`` (refined by a parabola through the three samples at the minimum,
+its drop limited: :func:`refined_min`) are the envelope.  Levels are spaced evenly in the design
+flank's arc length, so that the linear interpolation between them keeps the design flank to
+well below 0.1 um; each section has its own levels (:func:`feature_levels`), the features (the
+tip land's step, the traces' apexes, the design flank's segment junctions) at the same level
+index in every section, so that point ``k`` of the sections moves smoothly along the face (the
+CAD surfaces run through it).
+Where the CS tip land cuts a step into the flank (a ledge), the level just above the step is its
+inner corner (:func:`feature_spans`), so that the straight line across the step stays out of the
+region the CS sweeps.
 """
 
 from __future__ import annotations
@@ -51,7 +55,10 @@ THIN_TOL_MM = 1e-5          # the CS polyline is thinned to this chordal error
 CONTACT_TOL_MM = 1e-3       # a flank closer than this to the CS is in contact
 PHI_STEP_DEG = 0.2          # sampling of each section's motion
 LEVELS_PER_SEGMENT = 80     # radius levels per flank segment (60 leaves 0.55 um on m = 0.81 mm)
-FLAT_LEVEL_MM = 2e-4        # a level this far below a flat or apex, one twice this far above
+FLAT_LEVEL_MM = 2e-4        # a level this far below a flat or apex, one twice this far above (not ledges)
+LEDGE_TOP_MM = 2e-5         # a ledge's top level lies this far above its apex (see feature_spans)
+LEDGE_FLANK_MM = 0.01       # the cut flank this far above a ledge's top has levels ...
+LEDGE_FLANK_LEVELS = 3      # ... this many, evenly spaced (the CS tip corner's rounding cuts it)
 REACH_MARGIN_MM = 0.01      # CS vertices this far beyond the tooth's reach still count
 APEX_CLUSTER_MM = 5e-3      # apexes closer than this (mean radii) are one feature of the levels
 LEVEL_GAP_MM = 1e-6         # the least distance between two levels of a section
@@ -262,9 +269,15 @@ def feature_levels(base, apex, z, fixed=(), delta: float = FLAT_LEVEL_MM,
     other feature is a cluster of apexes (groups whose mean radii lie within ``cluster_mm``: the
     tip land's flat, the CS root corners' traces): its levels run evenly from ``delta`` below
     its lowest apex to ``2 delta`` above its highest, one more than its distinct apexes (more
-    than ``1.5 delta`` apart), the same number in every section.  In a section where a feature
-    does not occur its radii are continued from the sections that have it (linear in ``z``),
-    kept on the flank.
+    than ``1.5 delta`` apart), the same number in every section; the tip land's cluster, when
+    it has one distinct apex (a ledge), has its top level :data:`LEDGE_TOP_MM` above it
+    (:func:`feature_spans`) and :data:`LEDGE_FLANK_LEVELS` more levels up to
+    :data:`LEDGE_FLANK_MM` above that (there the envelope of the CS tip corner's rounding cuts
+    the flank, tightly curved: its chords between the base levels, about 7 um apart, lay
+    0.29 um inside the CS on the involute-baseline template).  Where a feature crosses a fixed
+    radius along the face, the fixed level gives way (:func:`yield_fixed`).  In a section where
+    a feature does not occur its radii are continued from the sections that have it (linear in
+    ``z``), kept on the flank.
     Between features the base levels are spread the same way in every section (as many as the
     widest section's stretch needs to be as dense as the base levels, spread as the base
     levels are).  Then level ``k`` moves smoothly along the face, and a surface through point
@@ -276,16 +289,21 @@ def feature_levels(base, apex, z, fixed=(), delta: float = FLAT_LEVEL_MM,
     base = np.asarray(base, float)
     n = len(z)
     spans = feature_spans(apex, np.asarray(z, float), delta, cluster_mm)
-    fixed_spans = [(np.full(n, float(r)), np.full(n, float(r)), 1) for r in fixed]
-    breaking = [True] * len(spans) + [False] * len(fixed_spans)
-    spans += fixed_spans
+    fixed_spans = [(np.full(n, float(r)), np.full(n, float(r)), 1, False) for r in fixed]
+    step = LEDGE_FLANK_MM / LEDGE_FLANK_LEVELS
+    above = [(hi + step, hi + LEDGE_FLANK_MM, LEDGE_FLANK_LEVELS, False)
+             for _, hi, _, ledge in spans if ledge]
+    breaking = [True] * len(spans) + [False] * (len(above) + len(fixed_spans))
+    moving = [True] * (len(spans) + len(above)) + [False] * len(fixed_spans)
+    spans += above + fixed_spans
     if not spans:
         return np.tile(base, (n, 1)), ()
     order = np.argsort([float(np.mean(span[0])) for span in spans], kind="stable")
     spans = [spans[k] for k in order]
     breaks = np.concatenate([[breaking[k]] * spans[j][2] for j, k in enumerate(order)])
-    feats = np.hstack([np.linspace(lo, hi, count, axis=1) for lo, hi, count in spans])
-    feats = spread_within(feats, base[0], base[-1], LEVEL_GAP_MM)
+    moves = np.concatenate([[moving[k]] * spans[j][2] for j, k in enumerate(order)])
+    feats = np.hstack([np.linspace(lo, hi, count, axis=1) for lo, hi, count, _ in spans])
+    feats = spread_within(yield_fixed(feats, moves, delta), base[0], base[-1], LEVEL_GAP_MM)
     knots = np.column_stack([np.full(n, base[0]), feats, np.full(n, base[-1])])
     # between two knots, levels as dense as the base levels there in the widest section (in
     # fractional base-level index, evenly: the base levels' own spread, which keeps the design
@@ -309,9 +327,43 @@ def feature_levels(base, apex, z, fixed=(), delta: float = FLAT_LEVEL_MM,
     return levels, tuple(features)
 
 
-def feature_spans(apex, z, delta: float, cluster_mm: float) -> list[tuple[np.ndarray, np.ndarray, int]]:
-    """The features of :func:`feature_levels` as ``(lowest level, highest level, count)`` per
-    section, lowest feature first."""
+def yield_fixed(feats, moving, gap: float) -> np.ndarray:
+    """The feature levels ``feats`` ``(n_sections, n_features)`` (ordered by their mean radius)
+    with each fixed one (``moving`` False: a design flank's junction) kept ``gap`` beyond the
+    moving ones on either side of it in the order.  Where a moving feature (a ledge, a trace's
+    apex) crosses a fixed radius along the face, the fixed level gives way in the sections
+    beyond the crossing instead of pushing the moving feature's levels off it (on the
+    involute-baseline template the ledge's levels were pushed 29 um above the ledge, whose
+    chord then lay 1.3 um inside the CS): a junction's level only keeps a cubic from rounding
+    off the design flank's curvature jump (where the junction lies above a ledge the CS has cut
+    it away)."""
+    out = np.array(feats, float)
+    moving = np.asarray(moving, bool)
+    for j in np.flatnonzero(~moving):
+        below, above = out[:, :j][:, moving[:j]], out[:, j + 1:][:, moving[j + 1:]]
+        if below.shape[1]:
+            out[:, j] = np.maximum(out[:, j], below.max(axis=1) + gap)
+        if above.shape[1]:
+            out[:, j] = np.minimum(out[:, j], above.min(axis=1) - gap)
+    return out
+
+
+def feature_spans(apex, z, delta: float,
+                  cluster_mm: float) -> list[tuple[np.ndarray, np.ndarray, int, bool]]:
+    """The features of :func:`feature_levels` as ``(lowest level, highest level, count, ledge)``
+    per section, lowest feature first; ``ledge``: the cluster of the CS tip land (group 0 of
+    :meth:`ToothGenerator.apex_by_group`) with one distinct apex, whose highest level lies only
+    :data:`LEDGE_TOP_MM` above it.
+
+    Such a cluster is the CS tip land cutting a step into the flank (about 80 um wide on the
+    default cup's open end): the land's trace and its end corners' apexes lie within a few
+    hundredths of a micrometre of each other, and the exact flank runs from the design flank
+    below the apex across the step to the cut flank just above the corners' apex.  A level
+    ``2 delta`` above would leave the straight line across the step up to ``2 delta`` inside
+    the region the land sweeps (the chord of the step's inner corner, which the meshes, the
+    STEP and the 3-D check see: 0.4 um); one just above the corners' apex keeps the step's
+    corner.  (Just above the step the bound jumps beside its minimum over the motion:
+    :func:`refined_min` keeps its parabola from overshooting there.)"""
     apex = np.asarray(apex, float)
     seen = np.flatnonzero(np.isfinite(apex).any(axis=0))
     if not seen.size:
@@ -327,19 +379,22 @@ def feature_spans(apex, z, delta: float, cluster_mm: float) -> list[tuple[np.nda
     for c in clusters:
         a = apex[:, c]
         found = np.isfinite(a).any(axis=1)
+        # a level about 2 delta above each distinct apex of the cluster (the CS root corners'
+        # lie 2 delta apart; a tip land's and its end corners' are one), none near one: just
+        # above an apex the cut's width grows steeply with the height, so a level there moves
+        # erratically along the face; a ledge's top level is its corner instead (not a CS root
+        # corner's lone apex: so placed, its levels left 0.22 um of chord inside the CS on
+        # size14-ratio50-cup, twice what 2 delta does)
+        distinct = max(distinct_count(row[np.isfinite(row)], 1.5 * delta) for row in a[found])
+        ledge = distinct == 1 and 0 in c            # group 0: the CS tip land (apex_by_group)
         lo = np.where(found, np.min(np.where(np.isfinite(a), a, np.inf), axis=1), np.nan) - delta
-        hi = np.where(found, np.max(np.where(np.isfinite(a), a, -np.inf), axis=1), np.nan) + 2 * delta
+        hi = (np.where(found, np.max(np.where(np.isfinite(a), a, -np.inf), axis=1), np.nan)
+              + (LEDGE_TOP_MM if ledge else 2 * delta))
         # where the feature does not occur: its lowest level continued, its width the mean
         width = float(np.mean((hi - lo)[found]))
         lo = continued(z, lo)
         hi = np.where(found, hi, lo + width)
-        # a level about 2 delta above each distinct apex of the cluster (the CS root corners'
-        # lie 2 delta apart; a tip land's and its end corners' are one), none near one: just
-        # above an apex the cut's width at a level jumps (the trace's apex leaves a groove
-        # about delta deep whose width grows like the square root of the height above the
-        # apex), so a level there moves erratically along the face
-        distinct = max(distinct_count(row[np.isfinite(row)], 1.5 * delta) for row in a[found])
-        spans.append((lo, hi, distinct + 1))
+        spans.append((lo, hi, distinct + 1, ledge))
     return spans
 
 
@@ -675,7 +730,14 @@ class ToothGenerator:
 
 def refined_min(values) -> np.ndarray:
     """Column minima of ``values`` (``(n_samples, n_columns)``), each refined by the vertex of
-    the parabola through the three samples around it (equally spaced samples)."""
+    the parabola through the three samples around it (equally spaced samples), lowered by at
+    most the smaller of the rises to its two neighbours.  For samples of a smooth minimum that limit
+    never binds (the vertex lies within half a step of the middle sample); where the bound
+    jumps beside the minimum (a CS feature's crossing of the level appearing or vanishing
+    between samples: just above the tip land's ledge) the bare parabola overshot by up to
+    12 um; limited, the sections of the default cup, a 60-tooth cup and size20-ratio100-cup
+    stay within 0.3 um of a motion sampled ten times finer, 0.013 um too full at most (see
+    ``tests/test_coning.py``)."""
     n = values.shape[0]
     i = np.argmin(values, axis=0)
     cols = np.arange(values.shape[1])
@@ -686,7 +748,8 @@ def refined_min(values) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         curv = b0 - 2 * b1 + b2
         ok = inner & np.isfinite(b0) & np.isfinite(b2) & (curv > 0)
-        vertex = b1 - (b0 - b2) ** 2 / (8 * np.where(ok, curv, 1.0))
+        drop = np.minimum((b0 - b2) ** 2 / (8 * np.where(ok, curv, 1.0)), np.minimum(b0, b2) - b1)
+        vertex = b1 - drop
     return np.where(ok, np.minimum(best, vertex), best)
 
 
