@@ -75,6 +75,20 @@ def test_coned_sections_are_cut_and_touch(coned):
     assert np.all(np.diff(depth[2:]) > 0)        # beyond the middle the cut grows with w
 
 
+def test_removed_material_map_measures_what_the_rows_report(coned):
+    """The heat map of ``hdcad check --3d`` shows, per section and level, the loaded flank's
+    distance to the design flank: never more than the section's reported deepest cut (both
+    flanks), and that cut itself at the open end (the loaded flank is cut deepest there)."""
+    from hdcad.studies.coning_plots import removed_grid
+    height, z, removed = removed_grid(coned)
+    assert height.shape == z.shape == removed.shape == (5, coned.sections[0].radii.size)
+    assert np.all(height[:, 0] == 0.0) and np.all(np.diff(height, axis=1) > 0)
+    depth_um = np.array([s.removed_depth_mm for s in coned.sections]) * 1e3
+    assert np.all(removed.max(axis=1) <= depth_um + 1e-3)
+    assert removed[-1].max() == pytest.approx(depth_um[-1], abs=1e-3)       # 1 nm
+    assert removed[2].max() < 0.5                # the reference section keeps the design tooth
+
+
 def _seg_distance(pts, poly):
     a, b = poly[:-1], poly[1:]
     ab = b - a

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from hdcad.checks.solid import SolidCheckResult
-from hdcad.solver.coning import CONTACT_TOL_MM, ConedTeeth
+from hdcad.solver.coning import CONTACT_TOL_MM, ConedTeeth, polar_points
 from hdcad.studies.plots import pyplot
 
 GAP_LIMIT_UM = 10.0          # the contact panel's colour scale ends here
@@ -27,13 +27,23 @@ def section_grid(coned: ConedTeeth) -> tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 def removed_grid(coned: ConedTeeth) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Material removed from the loaded flank (um, normal to the design flank) per section and
-    height above the tooth's root: ``(height_mm, z_mm, removed (n_sections, n_levels))``."""
-    s0 = coned.sections[0]
-    height = s0.radii - s0.radii[0]
-    normal = 1.0 / np.hypot(1.0, s0.radii * np.gradient(s0.design, s0.radii))
-    removed = np.array([(s.design - s.right) * s.radii * normal for s in coned.sections]) * 1e3
-    return height, coned.z, np.maximum(removed, 0.0)
+    """Material removed from the loaded flank per section and level: ``(height_mm, z_mm,
+    removed_um)``, each ``(n_sections, n_levels)`` (every section has its own levels, the same
+    number in all): the height above the section's lowest level, and the distance of the cut
+    flank's point to the design flank (the measure of ``SectionTooth.removed_depth_mm``, whose
+    largest value each section's row reports), 0 where the flank is not cut."""
+    profile = coned.solution.profile
+    heights, zs, removed = [], [], []
+    for s in coned.sections:
+        cut = s.right < s.design - 1e-12
+        depth = np.zeros(s.radii.shape)
+        if cut.any():
+            pts = polar_points(s.radii[cut], s.right[cut]) - np.array([0.0, s.r_m])
+            depth[cut] = profile.distance(pts) * 1e3
+        heights.append(s.radii - s.radii[0])
+        zs.append(np.full(s.radii.shape, s.z))
+        removed.append(depth)
+    return np.array(heights), np.array(zs), np.array(removed)
 
 
 def plot_coning(result: SolidCheckResult, path, title: str = "") -> None:
@@ -65,7 +75,7 @@ def plot_coning(result: SolidCheckResult, path, title: str = "") -> None:
         axes[1].set_title("contact (white line: 1 um)")
         axes[1].set_xlabel("tooth angle from the major axis (deg)")
         h, z_r, removed = removed_grid(coned)
-        im = axes[2].pcolormesh(z_r, h, removed.T, shading="auto", cmap="inferno")
+        im = axes[2].pcolormesh(z_r, h, removed, shading="nearest", cmap="inferno")
         fig.colorbar(im, ax=axes[2], label="material removed (um)")
         axes[2].set_title(f"material removed (CS for the {result.cs_section} section)")
         axes[2].set_xlabel("section z from the diaphragm/flange (mm)")
