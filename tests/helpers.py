@@ -10,3 +10,9 @@ def crossings(polys, radius):
         r = np.hypot(poly[:, 0], poly[:, 1]) - radius
         n += int(np.count_nonzero(np.sign(r) != np.sign(np.roll(r, 1))))
     return n
+
+
+def names_key(line: str, key: str) -> bool:
+    """``line`` is the command line's refusal naming ``key``: ``hdcad: error: KEY: ...``, or
+    ``hdcad: error: KEY = VALUE ...`` where the message starts with the value."""
+    return line.startswith((f"hdcad: error: {key}: ", f"hdcad: error: {key} = "))

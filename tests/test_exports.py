@@ -17,7 +17,7 @@ trimesh = pytest.importorskip("trimesh")
 ezdxf = pytest.importorskip("ezdxf")
 Image = pytest.importorskip("PIL.Image")
 
-from helpers import crossings
+from helpers import crossings, names_key
 from reference_geometry import CHORD_TOL_COEFF, distance_to_polyline, into_pitch
 
 import hdcad
@@ -211,6 +211,6 @@ def test_build_with_a_compensation_that_eats_the_teeth_exits_2(tmp_path, text, k
                            "--no-plots"], capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(f"hdcad: error: {key}: ")
+    assert len(lines) == 1 and names_key(lines[0], key)
     assert "must be below" in lines[0] and "Traceback" not in proc.stderr
     assert not out.exists()

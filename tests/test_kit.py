@@ -15,6 +15,7 @@ import manifold3d as m3
 import numpy as np
 import pytest
 import trimesh
+from helpers import names_key
 
 from hdcad.cli import main
 from hdcad.design import default_design, load_design
@@ -314,7 +315,7 @@ def test_unprintable_design_is_one_line_naming_the_key(tmp_path, capsys, change,
     out = tmp_path / "out"
     assert main(["build", str(path), "--kit", "-o", str(out), "--no-plots"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith(f"hdcad: error: {key}: "), err
+    assert len(err) == 1 and names_key(err[0], key), err
     assert not out.exists()
 
 
@@ -327,7 +328,7 @@ def test_bad_kit_options_are_one_line(tmp_path, capsys, argv, key):
     out = tmp_path / "out"
     assert main(["build", "--template", "kit-nema17", "--kit", "-o", str(out), *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith(f"hdcad: error: {key}: "), err
+    assert len(err) == 1 and names_key(err[0], key), err
     assert not out.exists()
 
 
@@ -458,5 +459,5 @@ def test_bad_kit_values_are_one_line(tmp_path, capsys, line, key, phrase):
         out = tmp_path / "out"
         assert main([*argv, "-o", str(out), "--no-plots"]) == 2
         err = capsys.readouterr().err.strip().splitlines()
-        assert len(err) == 1 and err[0].startswith(f"hdcad: error: {key}: ") and phrase in err[0], err
+        assert len(err) == 1 and names_key(err[0], key) and phrase in err[0], err
         assert not out.exists()
