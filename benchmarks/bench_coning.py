@@ -28,7 +28,8 @@ import hdcad
 from hdcad.checks import check_3d
 from hdcad.design import default_design
 from hdcad.design.templates import load_template
-from hdcad.solver.coning import REFERENCE_SECTIONS, bearing_centre_z, coned_teeth, rim_positions, teeth_span
+from hdcad.solver.coning import coned_teeth
+from hdcad.solver.coning_law import REFERENCE_SECTIONS, bearing_centre_z, rim_positions, teeth_span
 
 
 def reference_options(name, design):

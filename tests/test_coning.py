@@ -13,8 +13,10 @@ from hdcad.design import default_design, design_from_dict
 from hdcad.design.reader import load_design
 from hdcad.errors import DesignError
 from hdcad.geometry.outlines import simplify
-from hdcad.solver.coning import ConingLaw, coned_teeth, coning_law, polar_points, section_kinematics
+from hdcad.solver.coning import coned_teeth
+from hdcad.solver.coning_law import ConingLaw, coning_law, section_kinematics
 from hdcad.solver.conjugate import rotate_cw, to_cs
+from hdcad.solver.section_teeth import polar_points
 
 
 @pytest.fixture(scope="module")
@@ -150,7 +152,7 @@ def test_section_agrees_with_a_ten_times_finer_motion(coned):
     sampled ten times finer (0.02 deg): within 0.3 um on both flanks, and never more than
     0.05 um fuller (the refined minimum's parabola is kept from overshooting where the bound
     jumps beside it: unlimited, it cut 8 um too deep just above the step)."""
-    from hdcad.solver.coning import ToothGenerator
+    from hdcad.solver.section_teeth import ToothGenerator
     d, s, sol = coned.design, coned.sections[-1], coned.solution
     top = coned.features[1]                                     # the step's top level
     assert (s.design[top] - s.right[top]) * s.radii[top] > 0.02
@@ -163,7 +165,7 @@ def test_section_agrees_with_a_ten_times_finer_motion(coned):
 def test_refined_minimum_of_a_parabola_and_beside_a_jump():
     """A parabola's samples give its vertex exactly; beside a jump (a sample far above the
     others) the refined minimum drops no further than the rise to the other neighbour."""
-    from hdcad.solver.coning import refined_min
+    from hdcad.solver.section_teeth import refined_min
     x = np.arange(-3.0, 4.0)
     parabola = 2.0 * (x - 0.3) ** 2 + 1.0
     jump = np.array([9.0, 9.0, 9.0, 10.0, 0.0, 0.1, 0.3])
@@ -282,7 +284,7 @@ def test_feature_levels_put_each_feature_at_one_index_in_every_section():
     continued where it does not; two apexes 0.4 um apart get a level 0.4 um above each; a fixed
     radius is a level of every section, except that one the flat crosses gives way to it; the
     levels rise and stay between the first and last base level."""
-    from hdcad.solver.coning import FLAT_LEVEL_MM, LEDGE_TOP_MM, feature_levels
+    from hdcad.solver.section_levels import FLAT_LEVEL_MM, LEDGE_TOP_MM, feature_levels
     base = np.linspace(39.55, 40.3, 241)
     z = np.linspace(52.0, 64.0, 7)
     apex = np.full((z.size, 4), np.nan)

@@ -27,8 +27,9 @@ import build123d as bd
 import numpy as np
 
 from hdcad.geometry.coned import ConedRimPlan, band_mesh, inner_arc, mean_chord_parameters
-from hdcad.solver.coning import ConedTeeth, polar_points
+from hdcad.solver.coning import ConedTeeth
 from hdcad.solver.polyline import PolylineDistance
+from hdcad.solver.section_teeth import polar_points
 
 
 def piece_parameters(plan: ConedRimPlan) -> list[np.ndarray]:

@@ -26,7 +26,8 @@ from hdcad.errors import DesignError
 from hdcad.geometry.outlines import ring_from_pitch
 from hdcad.geometry.parts import PartGeometry, part_geometry
 from hdcad.progress import progress as progress_bar
-from hdcad.solver.coning import ConedTeeth, coned_teeth, coning_law
+from hdcad.solver.coning import ConedTeeth, coned_teeth
+from hdcad.solver.coning_law import coning_law
 from hdcad.solver.solve import build_kinematics
 
 SECTIONS = 21        # sections of the face the 3-D check examines by default
@@ -35,7 +36,7 @@ SECTIONS = 21        # sections of the face the 3-D check examines by default
 def cone_levels(sol, slices: int) -> tuple[PartGeometry, np.ndarray, np.ndarray]:
     """Axial levels of the toothed rim and the deformation scale at each (w / w0).
 
-    Cup and hat flexsplines cone by the design's coning law (:func:`hdcad.solver.coning.coning_law`:
+    Cup and hat flexsplines cone by the design's coning law (:func:`hdcad.solver.coning_law.coning_law`:
     by default the deformation grows linearly with the distance from the diaphragm/flange, the
     design's w0 holding in the middle of the tooth face, the section the solver and the 2-D
     check see).  A ring flexspline does not cone."""

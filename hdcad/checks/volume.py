@@ -3,7 +3,7 @@
 Every flexspline tooth is a closed mesh through its section profiles
 (:class:`~hdcad.geometry.coned.ConedRimPlan`: the per-section teeth of a coned flexspline, or
 the design tooth at every section).  At each wave-generator position every vertex is moved by
-the kinematics of its own axial level (:func:`hdcad.solver.coning.section_kinematics` with that
+the kinematics of its own axial level (:func:`hdcad.solver.coning_law.section_kinematics` with that
 level's ``w/w0``): the coning is in the geometry, and so is the tilt of the rim's generator line
 (a point at height ``y`` above the neutral line moves axially by ``-y dw/dz``).
 
@@ -27,9 +27,11 @@ from hdcad.checks.common import cs_outline_pitch, positions_over
 from hdcad.geometry.coned import ConedRimPlan, band_mesh, coned_rim_plan, inner_arc
 from hdcad.geometry.outlines import ccw, resample, ring_from_pitch, rotate
 from hdcad.progress import progress as progress_bar
-from hdcad.solver.coning import ConedTeeth, polar_points, section_kinematics
+from hdcad.solver.coning import ConedTeeth
+from hdcad.solver.coning_law import section_kinematics
 from hdcad.solver.conjugate import to_cs
 from hdcad.solver.polyline import PolylineDistance
+from hdcad.solver.section_teeth import polar_points
 
 DEPTH_TOL_MM = 5e-4          # an overlap deeper than this is interference (issue 11: 0.5 um)
 SECTOR_GAP_RAD = 2e-5        # teeth sectors are narrowed by this so that their meshes are disjoint

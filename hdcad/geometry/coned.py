@@ -2,7 +2,7 @@
 
 :func:`hdcad.solver.coning.coned_teeth` generates the flexspline tooth of every axial section;
 :class:`ConedRimPlan` holds them as one-pitch paths with corresponding points at every section
-(the same level indices, each feature at the same index: :func:`hdcad.solver.coning.feature_levels`;
+(the same level indices, each feature at the same index: :func:`hdcad.solver.section_levels.feature_levels`;
 the same land and tip counts), so that a B-spline surface or a mesh can run through
 corresponding points from section to section.  :func:`kept_levels` keeps the levels a cubic
 through them needs (0.3 um) and a polyline needs (the chordal tolerance).  :func:`band_mesh`
@@ -24,8 +24,10 @@ from scipy.interpolate import make_interp_spline
 from hdcad.geometry.outlines import rotate
 from hdcad.geometry.parts import PartGeometry, part_geometry
 from hdcad.solver import Solution
-from hdcad.solver.coning import ConedTeeth, SectionTooth, coned_teeth, polar_points, rim_positions
+from hdcad.solver.coning import ConedTeeth, coned_teeth
+from hdcad.solver.coning_law import rim_positions
 from hdcad.solver.polyline import segment_distance
+from hdcad.solver.section_teeth import SectionTooth, polar_points
 
 SPLINE_TOL_MM = 3e-4   # a section's cubic through the kept levels keeps this close to all levels
 
@@ -38,7 +40,7 @@ class ConedRimPlan:
     ordered by angle; ``corners`` are the indices where its pieces meet (root land, left flank,
     tip land, right flank, root land; the lands only when the tooth has them); ``breaks`` the
     indices inside the flanks where every section's curve has a corner: the feature levels of
-    :func:`hdcad.solver.coning.feature_levels` (where a flat or a trace's apex cuts the
+    :func:`hdcad.solver.section_levels.feature_levels` (where a flat or a trace's apex cuts the
     flank), the same points in every section, so that the curves of a piece break at the same
     parameters and a surface through them follows the features.  The paths hold the points a
     cubic through them needs (:func:`kept_levels`); ``mesh_points`` those a polyline needs

@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from hdcad.checks.solid import SolidCheckResult
-from hdcad.solver.coning import CONTACT_TOL_MM, ConedTeeth, polar_points
+from hdcad.solver.coning import ConedTeeth
+from hdcad.solver.section_teeth import CONTACT_TOL_MM, polar_points
 from hdcad.studies.plots import pyplot
 
 GAP_LIMIT_UM = 10.0          # the contact panel's colour scale ends here
