@@ -218,17 +218,18 @@ class ToothGenerator:
         land = np.flatnonzero(self.cs_radius < self.cs_min_radius + 1e-6)
         points = np.concatenate([land, self.corners])
         group = np.concatenate([np.zeros(land.size, int), 1 + np.arange(self.corners.size)])
-        rows = np.repeat(np.arange(phi.size), points.size)
-        u = self.to_tooth(self.cs[np.tile(points, phi.size)], pose, rows)
-        r, ang = np.hypot(u[:, 0], u[:, 1]), np.abs(np.arctan2(u[:, 0], u[:, 1]))
+        x, y = (u.ravel() for u in self.to_tooth(self.cs[points], pose))   # pose-major, point-minor
+        r = np.hypot(x, y)
+        below_tip = np.flatnonzero(r < self.radii[-1])               # only these can be inside
+        r, ang = r[below_tip], np.abs(np.arctan2(x[below_tip], y[below_tip]))
         # inside the design tooth: the flank between levels exactly (grazing apexes too) where
         # its chord between levels (within 1e-5 rad of it) cannot tell
         off = ang - np.interp(r, self.radii, self.design)
-        unsure = np.flatnonzero((np.abs(off) < 1e-5) & (r < self.radii[-1]))
-        inside = np.concatenate([np.flatnonzero((off <= -1e-5) & (r < self.radii[-1])),
+        unsure = np.flatnonzero(np.abs(off) < 1e-5)
+        inside = np.concatenate([np.flatnonzero(off <= -1e-5),
                                  unsure[ang[unsure] < self.design_angle(r[unsure])]])
         out = np.full(1 + self.corners.size, np.inf)
-        np.minimum.at(out, np.tile(group, phi.size)[inside], r[inside])
+        np.minimum.at(out, group[below_tip[inside] % points.size], r[inside])
         return np.where(np.isfinite(out), out, np.nan)
 
     # --- the envelope -----------------------------------------------------------------------
@@ -246,29 +247,31 @@ class ToothGenerator:
         # the outline's segments at each sampled phi (those the tooth can reach): the side of
         # each crossing tells where the material is
         w = self.window(pose)
+        x, y = self.to_tooth(self.cs[w], pose)                        # (n_phi, m) each
         low = self.cs_radius[w] < reach[:, None]
         row, col = np.nonzero(low[:, :-1] | low[:, 1:])
-        a = self.to_tooth(self.cs[w[row, col]], pose, row)
-        b = self.to_tooth(self.cs[w[row, col + 1]], pose, row)
-        lev, ang, inward, i, _ = self._crossings(a, b)
+        lev, ang, inward, i, _ = self._crossings(x.ravel(), y.ravel(), row * w.shape[1] + col)
         _nearest_material(right, left, row[i] * n_lev + lev, ang, inward)
         # the CS corners along the motion (their trace bounds the tooth between samples)
-        rows = np.arange(n_phi)
-        c = np.stack([self.to_tooth(np.broadcast_to(v, (n_phi, 2)), pose, rows)
-                      for v in self.cs[self.corners]])                 # (corners, phi, 2)
-        lev, ang, _, i, t = self._crossings(c[:, :-1].reshape(-1, 2), c[:, 1:].reshape(-1, 2))
+        x, y = (u.T.ravel() for u in self.to_tooth(self.cs[self.corners], pose))  # corner-major
+        start = (np.arange(self.corners.size)[:, None] * n_phi + np.arange(n_phi - 1)).ravel()
+        lev, ang, _, i, t = self._crossings(x, y, start)
         key = (i % (n_phi - 1) + (t > 0.5)) * n_lev + lev
         pos = ang > 0
         np.minimum.at(right, key[pos], ang[pos])
         np.maximum.at(left, key[~pos], ang[~pos])
         return pose.phi, LevelBounds(right.reshape(n_phi, n_lev), left.reshape(n_phi, n_lev))
 
-    def to_tooth(self, points, pose, rows) -> np.ndarray:
-        """CS-frame points ``(n, 2)`` into the tooth frame of ``pose[rows]``, about the tooth's
-        gear centre ``c``."""
-        u = rotate_cw(points - pose.p[rows], -pose.Phi[rows])
-        u[:, 1] += self.r_m
-        return u
+    def to_tooth(self, points, pose) -> tuple[np.ndarray, np.ndarray]:
+        """CS-frame points into the tooth frame of every pose of ``pose``, about the tooth's gear
+        centre ``c``: ``points`` ``(m, 2)`` (the same at every pose) or ``(n_phi, m, 2)`` (per
+        pose) give the coordinates ``x``, ``y``, each ``(n_phi, m)``.  The rotation is that of
+        :func:`~hdcad.solver.conjugate.rotate_cw` by ``-Phi``, its sine and cosine taken once
+        per pose."""
+        cos, sin = np.cos(-pose.Phi)[:, None], np.sin(-pose.Phi)[:, None]
+        x = points[..., 0] - pose.p[:, None, 0]
+        y = points[..., 1] - pose.p[:, None, 1]
+        return x * cos + y * sin, -x * sin + y * cos + self.r_m
 
     def window(self, pose) -> np.ndarray:
         """Indices ``(n_phi, m)`` of the CS vertices (contiguous runs) within the angle the tooth
@@ -280,24 +283,29 @@ class ToothGenerator:
         m = int((hi - lo).max()) + 1
         return np.clip(lo[:, None] + np.arange(m), 0, self.cs_angle.size - 1)
 
-    def _crossings(self, a, b):
-        """Where the segments ``a -> b`` (``(n, 2)``, about ``c``) cross the level circles:
-        level index, angle (rad), whether the segment runs inwards, the segment's index and
-        the crossing's parameter along it (0 at ``a``)."""
-        ra, rb = np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1])
-        ja, jb = np.searchsorted(self.radii, ra), np.searchsorted(self.radii, rb)
+    def _crossings(self, x, y, start):
+        """Where the segments from vertex ``start`` to ``start + 1`` (vertex coordinates ``x``,
+        ``y`` about ``c``, flat) cross the level circles: level index, angle (rad), whether the
+        segment runs inwards, the segment's index (into ``start``) and the crossing's parameter
+        along it (0 at its start).  Each vertex's radius and level are found once, however many
+        segments share it."""
+        radius = np.hypot(x, y)
+        above = np.searchsorted(self.radii, radius)                   # levels below each vertex
+        ja, jb = above[start], above[start + 1]
         j0 = np.minimum(ja, jb)
         count = np.maximum(ja, jb) - j0
         idx = np.flatnonzero(count)
         cnt = count[idx]
-        rep = np.repeat(idx, cnt)
-        lev = j0[rep] + np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
-        pa, r0, r1, r = a[rep], ra[rep], rb[rep], self.radii[lev]
-        d = b[rep] - pa
+        rep = np.repeat(idx, cnt)                                     # segment of each crossing
+        first = np.cumsum(cnt) - cnt                                  # its first crossing
+        lev = np.arange(cnt.sum()) - np.repeat(first - j0[idx], cnt)
+        ia = start[rep]
+        ib = ia + 1
+        xa, ya, r0, r1, r = x[ia], y[ia], radius[ia], radius[ib], self.radii[lev]
         # the radius is linear along a short segment to (tangential extent)^2 / 8 r: 1e-12 mm
         t = (r - r0) / (r1 - r0)
-        q = pa + t[:, None] * d
-        return lev, np.arctan2(q[:, 0], q[:, 1]), r1 < r0, rep, t
+        qx, qy = xa + t * (x[ib] - xa), ya + t * (y[ib] - ya)
+        return lev, np.arctan2(qx, qy), r1 < r0, rep, t
 
     # --- one section ------------------------------------------------------------------------
     def section(self, kin: Kinematics, z: float = math.nan, scale: float = math.nan) -> SectionTooth:
