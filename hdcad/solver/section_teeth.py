@@ -333,16 +333,24 @@ class ToothGenerator:
     def removed(self, right, left) -> tuple[float, float]:
         """Deepest cut (mm, normal to the design flank) and cut area (mm^2) of both flanks."""
         r = self.radii
-        depth = 0.0
-        for ang, mirror in ((right, 1.0), (-left, -1.0)):
-            cut = ang < self.design - 1e-12
-            if cut.any():
-                pts = polar_points(r[cut], ang[cut]) - np.array([0.0, self.r_m])
-                depth = max(depth, float(self.profile.distance(pts).max()))
-            del mirror
+        depth = max(float(cut_depths(self.profile, r, ang, self.design).max(initial=0.0))
+                    for ang in (right, -left))
         wedge = (self.design - right) + (self.design + left)
         area = float(np.sum(0.5 * (wedge[1:] * r[1:] + wedge[:-1] * r[:-1]) * np.diff(r)))
         return depth, area
+
+
+def cut_depths(profile: ToothProfile, radii, angle, design) -> np.ndarray:
+    """Per level, how deep a flank is cut: the distance (mm) from its point at ``angle`` (rad,
+    a right flank's; a left flank's negated) on the level ``radii`` to the design flank
+    ``profile``, whose angle there is ``design``; 0 where the flank is not cut."""
+    radii, angle = np.asarray(radii, float), np.asarray(angle, float)
+    depth = np.zeros(radii.shape)
+    cut = angle < design - 1e-12
+    if cut.any():
+        pts = polar_points(radii[cut], angle[cut]) - np.array([0.0, profile.r_m])
+        depth[cut] = profile.distance(pts)
+    return depth
 
 
 def refined_min(values) -> np.ndarray:

@@ -9,7 +9,7 @@ import numpy as np
 
 from hdcad.checks.solid import SolidCheckResult
 from hdcad.solver.coning import ConedTeeth
-from hdcad.solver.section_teeth import CONTACT_TOL_MM, polar_points
+from hdcad.solver.section_teeth import CONTACT_TOL_MM, cut_depths
 from hdcad.studies.plots import pyplot
 
 GAP_LIMIT_UM = 10.0          # the contact panel's colour scale ends here
@@ -31,19 +31,12 @@ def removed_grid(coned: ConedTeeth) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     """Material removed from the loaded flank per section and level: ``(height_mm, z_mm,
     removed_um)``, each ``(n_sections, n_levels)`` (every section has its own levels, the same
     number in all): the height above the section's lowest level, and the distance of the cut
-    flank's point to the design flank (the measure of ``SectionTooth.removed_depth_mm``, whose
-    largest value each section's row reports), 0 where the flank is not cut."""
+    flank's point to the design flank (:func:`~hdcad.solver.section_teeth.cut_depths`, whose
+    largest value over both flanks each section's row reports), 0 where the flank is not cut."""
     profile = coned.solution.profile
-    heights, zs, removed = [], [], []
-    for s in coned.sections:
-        cut = s.right < s.design - 1e-12
-        depth = np.zeros(s.radii.shape)
-        if cut.any():
-            pts = polar_points(s.radii[cut], s.right[cut]) - np.array([0.0, s.r_m])
-            depth[cut] = profile.distance(pts) * 1e3
-        heights.append(s.radii - s.radii[0])
-        zs.append(np.full(s.radii.shape, s.z))
-        removed.append(depth)
+    heights = [s.radii - s.radii[0] for s in coned.sections]
+    removed = [cut_depths(profile, s.radii, s.right, s.design) * 1e3 for s in coned.sections]
+    zs = [np.full(s.radii.shape, s.z) for s in coned.sections]
     return np.array(heights), np.array(zs), np.array(removed)
 
 
