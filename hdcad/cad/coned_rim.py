@@ -11,8 +11,8 @@ every section: every section's curve of a piece has
 the same knots and a surface point between sections follows the features.  The rim
 (:func:`rim_solid`) is tooth 0's faces turned to every tooth, the end faces and the bore,
 sewn.  :func:`section_deviation` measures how far the faces stray from exact section profiles
-(of sections they were lofted through, or of others): for the default cup 0.27 um at the
-sections and 0.30 um midway (``benchmarks/bench_coning.py --step``).
+(of sections they were lofted through, or of others): for the default cup 0.29 um at the
+sections and 0.23 um midway (``benchmarks/bench_coning.py --step``).
 
 manifold3d: the same sections triangulated (:func:`hdcad.geometry.coned.band_mesh`) into a
 watertight mesh for STL/3MF, through the points a polyline within the chordal tolerance needs
